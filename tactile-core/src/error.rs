@@ -1,0 +1,161 @@
+//! The error type of `tactile-core`, shared as the base of every other crate's error.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in the core types and in the plug-in contracts.
+///
+/// Every variant carries the structured facts a caller needs to fix the input, and its
+/// message says what to do. Other crates wrap it with `#[from]`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Two things that must agree in size do not.
+    #[error("shape mismatch in {what}: expected {expected}, got {got}")]
+    ShapeMismatch {
+        /// What was being checked, e.g. "features of the test matrix".
+        what: String,
+        /// The size that was required.
+        expected: String,
+        /// The size that was given.
+        got: String,
+    },
+    /// An input that needs at least one sample had none.
+    #[error("empty input: {what} has no samples; give at least one")]
+    Empty {
+        /// Which input was empty.
+        what: String,
+    },
+    /// Supervised fitting needs at least two classes.
+    #[error("only one class ({class}) in the training data; a classifier needs at least two")]
+    OneClass {
+        /// The single class present.
+        class: String,
+    },
+    /// A value is NaN or infinite where a finite number is required.
+    #[error(
+        "non-finite value {value} in {what} at row {row}, column {col}; clean or impute the data first"
+    )]
+    NonFinite {
+        /// Which input held the value.
+        what: String,
+        /// Sample index.
+        row: usize,
+        /// Feature / channel index.
+        col: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A label is outside the class list.
+    #[error("label {label} at sample {index} is out of range: there are {n_classes} classes")]
+    LabelOutOfRange {
+        /// Sample index.
+        index: usize,
+        /// The label.
+        label: usize,
+        /// Number of class names.
+        n_classes: usize,
+    },
+    /// A hyper-parameter is invalid.
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    InvalidParam {
+        /// Parameter name, as in the config file.
+        name: String,
+        /// The value given, printed.
+        value: String,
+        /// What is allowed.
+        reason: String,
+    },
+    /// A registry has no plug-in under that name.
+    #[error("unknown {kind} `{name}`; known: {known}")]
+    UnknownPlugin {
+        /// Plug-in kind ("classifier", "descriptor", ...).
+        kind: String,
+        /// The name asked for.
+        name: String,
+        /// Comma-separated list of the names that exist.
+        known: String,
+    },
+    /// A plug-in was registered twice under one name.
+    #[error("a {kind} named `{name}` is already registered")]
+    DuplicatePlugin {
+        /// Plug-in kind.
+        kind: String,
+        /// The name.
+        name: String,
+    },
+    /// A plug-in's configuration could not be parsed.
+    #[error("bad configuration for {kind} `{name}`: {source}")]
+    Config {
+        /// Plug-in kind.
+        kind: String,
+        /// Plug-in name.
+        name: String,
+        /// The serde error.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// The implementation does not support this operation or input.
+    #[error("{what} is not supported by {by}")]
+    Unsupported {
+        /// The operation.
+        what: String,
+        /// The implementation.
+        by: String,
+    },
+    /// A hardware device failed or stopped answering.
+    #[error("device `{device}`: {reason}")]
+    Device {
+        /// Device name.
+        device: String,
+        /// What happened.
+        reason: String,
+    },
+    /// An I/O error, with the file it concerns.
+    #[error("I/O error on {}: {source}", path.display())]
+    Io {
+        /// The file or port.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// `Result` with [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// Shorthand for [`Error::ShapeMismatch`].
+    pub fn shape(what: impl Into<String>, expected: impl ToString, got: impl ToString) -> Self {
+        Error::ShapeMismatch {
+            what: what.into(),
+            expected: expected.to_string(),
+            got: got.to_string(),
+        }
+    }
+
+    /// Shorthand for [`Error::InvalidParam`].
+    pub fn param(name: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
+        Error::InvalidParam {
+            name: name.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`Error::Unsupported`].
+    pub fn unsupported(what: impl Into<String>, by: impl Into<String>) -> Self {
+        Error::Unsupported {
+            what: what.into(),
+            by: by.into(),
+        }
+    }
+
+    /// Attach a path to an I/O error.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

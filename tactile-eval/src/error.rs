@@ -1,0 +1,67 @@
+//! The error type of `tactile-eval`.
+
+use std::path::PathBuf;
+
+/// What can go wrong while reading data, splitting, evaluating or writing reports.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum EvalError {
+    /// A contract error of `tactile-core`.
+    #[error(transparent)]
+    Core(#[from] tactile_core::Error),
+    /// A learner failed.
+    #[error(transparent)]
+    Learn(#[from] tactile_learn::LearnError),
+    /// A file is malformed.
+    #[error("{}:{line}: {reason}", path.display())]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line (0 when not line-oriented).
+        line: usize,
+        /// What is wrong and what was expected.
+        reason: String,
+    },
+    /// An output file exists and `force` was not given.
+    #[error("{} already exists; pass --force to overwrite it", path.display())]
+    WouldOverwrite {
+        /// The existing file.
+        path: PathBuf,
+    },
+    /// A split cannot be made as asked.
+    #[error("cannot split: {reason}")]
+    Split {
+        /// Why, e.g. "3 groups cannot fill 10 folds".
+        reason: String,
+    },
+    /// I/O with the file it concerns.
+    #[error("I/O error on {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Drawing a plot failed.
+    #[error("plot {}: {reason}", path.display())]
+    Plot {
+        /// The output file.
+        path: PathBuf,
+        /// The plotting backend's message.
+        reason: String,
+    },
+}
+
+/// `Result` with [`EvalError`].
+pub type Result<T, E = EvalError> = std::result::Result<T, E>;
+
+impl EvalError {
+    /// Attach a path to an I/O error.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        EvalError::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

@@ -1,0 +1,2 @@
+//! The `tactile` command-line tool.
+fn main() {}

@@ -1,0 +1,31 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod error;
+
+pub mod decision_tree;
+pub mod kde_nb;
+pub mod knn;
+pub mod mlp;
+pub mod naive_bayes;
+pub mod preprocessing;
+pub mod svm;
+
+pub use error::{LearnError, Result};
+
+use tactile_core::Registry;
+
+/// Register every built-in learner of this crate in `reg` (names as in `tactile eval
+/// --classifiers`).
+///
+/// # Errors
+/// [`tactile_core::Error::DuplicatePlugin`] when a name is already taken.
+pub fn register(reg: &mut Registry) -> tactile_core::Result<()> {
+    naive_bayes::register(reg)?;
+    kde_nb::register(reg)?;
+    knn::register(reg)?;
+    decision_tree::register(reg)?;
+    svm::register(reg)?;
+    mlp::register(reg)?;
+    Ok(())
+}
