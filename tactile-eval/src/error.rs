@@ -43,6 +43,14 @@ pub enum EvalError {
         #[source]
         source: std::io::Error,
     },
+    /// A metric is undefined for the input, e.g. a ROC curve whose labels hold one class only.
+    #[error("{metric} is undefined: {reason}")]
+    Metric {
+        /// The metric, e.g. "ROC AUC".
+        metric: String,
+        /// Why, and what input it needs.
+        reason: String,
+    },
     /// Drawing a plot failed.
     #[error("plot {}: {reason}", path.display())]
     Plot {
