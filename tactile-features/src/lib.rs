@@ -1,2 +1,26 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
+
+mod error;
+pub mod outline;
+pub mod pressure;
+pub mod shape;
+pub mod simplify;
+pub mod threshold;
+
+pub use error::{FeatureError, Result};
+pub use outline::{OuterFrame, outer_frame};
+pub use pressure::{PressureDescriptor, PressureMode, PressureParams};
+pub use shape::{ShapeClass, ShapeEstimate, ShapeEstimator, ShapeParams, estimate_shape};
+pub use simplify::{douglas_peucker, douglas_peucker_closed, outline_length, paper_epsilon};
+pub use threshold::{BaselineParams, ThresholdRule};
+
+use tactile_core::Registry;
+
+/// Register every built-in descriptor of this crate in `reg` (`"pressure"`).
+///
+/// # Errors
+/// [`tactile_core::Error::DuplicatePlugin`] when a name is already taken.
+pub fn register(reg: &mut Registry) -> tactile_core::Result<()> {
+    pressure::register(reg)
+}

@@ -1,0 +1,310 @@
+//! Douglas–Peucker polyline simplification (paper 4, section 3), for open polylines and for
+//! closed rings, plus the paper's tolerance rule ε = T/100 × outline length.
+//!
+//! Both functions return *indices* into the input, so callers can look up anything attached
+//! to a point (its pixel, its taxel readings).
+//!
+//! Distances are measured to the *segment* (not the infinite line) between the two kept
+//! points, so the guarantee "every dropped point lies within ε of the simplified segment
+//! that covers it" holds exactly. `rdp` and OpenCV measure to the infinite line; the two
+//! agree whenever the farthest point projects inside the segment, which is the usual case
+//! (see the golden tests).
+
+/// Squared distance from `p` to the segment `a`–`b` (to `a` when the segment is a point).
+#[inline]
+fn seg_dist2(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let dx = b[0] - a[0];
+    let dy = b[1] - a[1];
+    let px = p[0] - a[0];
+    let py = p[1] - a[1];
+    let len2 = dx * dx + dy * dy;
+    if len2 > 0.0 {
+        let t = px * dx + py * dy;
+        if t <= 0.0 {
+            px * px + py * py
+        } else if t >= len2 {
+            let qx = p[0] - b[0];
+            let qy = p[1] - b[1];
+            qx * qx + qy * qy
+        } else {
+            let cross = px * dy - py * dx;
+            cross * cross / len2
+        }
+    } else {
+        px * px + py * py
+    }
+}
+
+/// Run DP on `points[lo..=hi]`, marking kept interior points in `keep` (endpoints are the
+/// caller's business). Iterative with an explicit stack.
+fn dp_mark(
+    points: &[[f64; 2]],
+    lo: usize,
+    hi: usize,
+    eps2: f64,
+    keep: &mut [bool],
+    stack: &mut Vec<(usize, usize)>,
+) {
+    stack.clear();
+    if hi > lo + 1 {
+        stack.push((lo, hi));
+    }
+    while let Some((s, e)) = stack.pop() {
+        let a = points[s];
+        let b = points[e];
+        let mut best = s;
+        let mut best_d2 = eps2;
+        for (k, &p) in points[s + 1..e].iter().enumerate() {
+            let d2 = seg_dist2(p, a, b);
+            if d2 > best_d2 {
+                best_d2 = d2;
+                best = s + 1 + k;
+            }
+        }
+        if best != s {
+            keep[best] = true;
+            if best > s + 1 {
+                stack.push((s, best));
+            }
+            if e > best + 1 {
+                stack.push((best, e));
+            }
+        }
+    }
+}
+
+/// Douglas–Peucker simplification of an open polyline; returns the kept indices.
+///
+/// From Douglas & Peucker (1973), used by paper 4 (section 3) to find the significant
+/// points of an object's outer frame.
+///
+/// # Arguments
+/// * `points` — the polyline, `[x, y]` in any consistent unit.
+/// * `epsilon` — tolerance in the same unit. Points at distance ≤ ε from the segment that
+///   replaces them are dropped.
+///
+/// # Returns
+/// Strictly increasing indices, always starting with `0` and ending with `len − 1` (for a
+/// non-empty input); every dropped point lies within ε of the segment between the kept
+/// indices that enclose it. With `epsilon <= 0` (or NaN) or fewer than 3 points, all
+/// indices are returned. Non-finite coordinates never panic but give an unspecified
+/// selection (validate first if that matters).
+///
+/// # Complexity
+/// O(N log N) time for typical outlines, O(N²) worst case; O(N) memory. Iterative with an
+/// explicit stack (no recursion, so no stack overflow at 10⁶ points).
+///
+/// # Example
+/// ```
+/// use tactile_features::douglas_peucker;
+/// let line = [[0.0, 0.0], [1.0, 0.1], [2.0, -0.1], [3.0, 5.0], [4.0, 6.0], [5.0, 7.0]];
+/// assert_eq!(douglas_peucker(&line, 1.0), vec![0, 2, 3, 5]);
+/// assert_eq!(douglas_peucker(&line, 0.0).len(), 6);
+/// ```
+pub fn douglas_peucker(points: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
+    let n = points.len();
+    // NaN epsilon falls in here as well
+    if n < 3 || epsilon.is_nan() || epsilon <= 0.0 {
+        return (0..n).collect();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut stack = Vec::with_capacity(64);
+    dp_mark(points, 0, n - 1, epsilon * epsilon, &mut keep, &mut stack);
+    keep.iter()
+        .enumerate()
+        .filter_map(|(i, &k)| k.then_some(i))
+        .collect()
+}
+
+/// Douglas–Peucker simplification of a closed ring (the OpenCV-like variant); returns the
+/// kept indices in increasing order.
+///
+/// DP on a ring is not unique: running the open algorithm from an arbitrary start point
+/// (what `rdp`, shapely and `geo` do on a closed line string) keeps that start point even
+/// when it is not a corner, so a clean pentagon comes out with 6 edges. This variant does
+/// what OpenCV's `approxPolyDP(closed = true)` does at heart: it first splits the ring at
+/// two far-apart points — `a`, the point farthest from point 0, and `b`, the point farthest
+/// from `a` (first index on ties) — then simplifies the two arcs `a → b` and `b → a`
+/// (wrapping) as open polylines. A clean k-gon gives its k corners. Unlike OpenCV, there is
+/// no final "collinear clean-up" pass and distances are to segments (see the module docs).
+///
+/// # Arguments
+/// * `ring` — the ring's points in order, *without* repeating the first point at the end
+///   (a repeated closing point is detected and ignored; it is never returned).
+/// * `epsilon` — tolerance, as in [`douglas_peucker`].
+///
+/// # Returns
+/// Increasing indices of the kept vertices; the simplified polygon has as many edges as
+/// indices. All indices for `epsilon <= 0` (or NaN) or fewer than 3 distinct points; `[0]`
+/// when every point coincides. At least two indices otherwise (`a` and `b`).
+///
+/// # Complexity
+/// As [`douglas_peucker`], plus two O(N) passes and one O(N) copy.
+///
+/// # Example
+/// ```
+/// use tactile_features::douglas_peucker_closed;
+/// // a square sampled with a mid-point on every side
+/// let ring = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [2.0, 2.0],
+///             [1.0, 2.0], [0.0, 2.0], [0.0, 1.0]];
+/// assert_eq!(douglas_peucker_closed(&ring, 0.1), vec![0, 2, 4, 6]);
+/// ```
+pub fn douglas_peucker_closed(ring: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
+    let mut n = ring.len();
+    if n >= 2 && ring[0] == ring[n - 1] {
+        n -= 1;
+    }
+    let ring = &ring[..n];
+    if n < 3 || epsilon.is_nan() || epsilon <= 0.0 {
+        return (0..n).collect();
+    }
+    let far_from = |o: usize| -> (usize, f64) {
+        let mut best = o;
+        let mut best_d2 = 0.0;
+        let p = ring[o];
+        for (i, q) in ring.iter().enumerate() {
+            let d2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+            if d2 > best_d2 {
+                best_d2 = d2;
+                best = i;
+            }
+        }
+        (best, best_d2)
+    };
+    let (a, d0) = far_from(0);
+    if d0 == 0.0 || d0.is_nan() {
+        return vec![0];
+    }
+    let (b, _) = far_from(a);
+    // rotate so that `a` is at 0 and close the ring: both arcs become contiguous slices
+    let mut rot = Vec::with_capacity(n + 1);
+    rot.extend_from_slice(&ring[a..]);
+    rot.extend_from_slice(&ring[..a]);
+    rot.push(ring[a]);
+    let bb = (b + n - a) % n;
+    let mut keep = vec![false; n + 1];
+    keep[0] = true;
+    keep[bb] = true;
+    let eps2 = epsilon * epsilon;
+    let mut stack = Vec::with_capacity(64);
+    dp_mark(&rot, 0, bb, eps2, &mut keep, &mut stack);
+    dp_mark(&rot, bb, n, eps2, &mut keep, &mut stack);
+    let mut out: Vec<usize> = keep[..n]
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &k)| k.then_some((i + a) % n))
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+/// Length of an outline as paper 4 defines it: Σ_{i=1}^{N−1} D(P_{i+1}, P_i), the N − 1
+/// consecutive Euclidean distances (the closing segment is *not* included).
+///
+/// ```
+/// use tactile_features::outline_length;
+/// assert_eq!(outline_length(&[[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]]), 6.0);
+/// assert_eq!(outline_length(&[[1.0, 1.0]]), 0.0);
+/// ```
+pub fn outline_length(points: &[[f64; 2]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt())
+        .sum()
+}
+
+/// Paper 4's tolerance: ε = T/100 × [`outline_length`]; the paper tried
+/// T ∈ {3, 5, 10, 20, 30}.
+///
+/// ```
+/// use tactile_features::paper_epsilon;
+/// assert_eq!(paper_epsilon(&[[0.0, 0.0], [10.0, 0.0]], 20.0), 2.0);
+/// ```
+pub fn paper_epsilon(points: &[[f64; 2]], t_percent: f64) -> f64 {
+    t_percent / 100.0 * outline_length(points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edge_cases_return_all_indices() {
+        assert!(douglas_peucker(&[], 1.0).is_empty());
+        assert_eq!(douglas_peucker(&[[0.0, 0.0]], 1.0), vec![0]);
+        assert_eq!(douglas_peucker(&[[0.0, 0.0], [1.0, 1.0]], 1.0), vec![0, 1]);
+        let three = [[0.0, 0.0], [1.0, 5.0], [2.0, 0.0]];
+        assert_eq!(douglas_peucker(&three, 0.0), vec![0, 1, 2]);
+        assert_eq!(douglas_peucker(&three, -1.0), vec![0, 1, 2]);
+        assert_eq!(douglas_peucker(&three, f64::NAN), vec![0, 1, 2]);
+        assert_eq!(douglas_peucker(&three, 10.0), vec![0, 2]);
+        assert!(douglas_peucker_closed(&[], 1.0).is_empty());
+        assert_eq!(douglas_peucker_closed(&three, 0.0), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn nan_points_do_not_panic() {
+        let pts = [
+            [0.0, 0.0],
+            [f64::NAN, 1.0],
+            [2.0, 0.0],
+            [3.0, f64::INFINITY],
+        ];
+        let k = douglas_peucker(&pts, 0.5);
+        assert_eq!((k[0], *k.last().unwrap()), (0, 3));
+        let _ = douglas_peucker_closed(&pts, 0.5);
+    }
+
+    #[test]
+    fn coincident_points_and_degenerate_segments() {
+        let same = [[1.0, 1.0]; 5];
+        assert_eq!(douglas_peucker(&same, 0.5), vec![0, 4]);
+        assert_eq!(douglas_peucker_closed(&same, 0.5), vec![0]);
+        // closed line string given as an open one: start == end, distance to a point
+        let loop_ = [[0.0, 0.0], [5.0, 0.0], [5.0, 5.0], [0.0, 0.0]];
+        assert_eq!(douglas_peucker(&loop_, 1.0), vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn distance_is_to_the_segment_not_the_line() {
+        // the middle point is on the line through the ends but beyond the segment
+        let pts = [[0.0, 0.0], [3.0, 0.0], [1.0, 0.0]];
+        assert_eq!(douglas_peucker(&pts, 1.0), vec![0, 1, 2]);
+        assert_eq!(douglas_peucker(&pts, 2.5), vec![0, 2]);
+    }
+
+    #[test]
+    fn closed_ring_ignores_a_repeated_closing_point() {
+        let ring = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [0.0, 0.0]];
+        assert_eq!(douglas_peucker_closed(&ring, 0.1), vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn closed_ring_of_a_clean_square_starting_mid_side_keeps_only_corners() {
+        // start in the middle of the bottom side: open DP would keep index 0
+        let ring = [
+            [1.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [2.0, 2.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ];
+        assert_eq!(douglas_peucker_closed(&ring, 0.1), vec![1, 3, 5, 7]);
+        let mut open = ring.to_vec();
+        open.push(ring[0]);
+        assert_eq!(douglas_peucker(&open, 0.1), vec![0, 1, 3, 5, 7, 8]);
+    }
+
+    #[test]
+    fn epsilon_rule_uses_n_minus_one_distances() {
+        let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert_eq!(outline_length(&sq), 3.0);
+        assert!((paper_epsilon(&sq, 20.0) - 0.6).abs() < 1e-12);
+        assert_eq!(outline_length(&[]), 0.0);
+    }
+}
