@@ -12,6 +12,8 @@ pub mod preprocessing;
 pub mod svm;
 
 pub use error::{LearnError, Result};
+pub use mlp::{FittedMlp, Mlp, MlpParams};
+pub use svm::{FittedSvm, Svm, SvmParams};
 
 use tactile_core::Registry;
 
