@@ -1,1 +1,38 @@
-//! (being written)
+//! Paper 4's device: a TakkTile 2 × 3 barometric fingertip on an ST Robotics R-12 arm used
+//! as a raster scanner ("Tactile object recognition robotic system using supervised
+//! machine learning", sections 2.1–2.3, Table 1, section 3).
+//!
+//! - [`spec`]: the fingertip's numbers with their sources ([`TakkTileSpec`], presets
+//!   [`TakkTileSpec::paper_units`] and [`TakkTileSpec::kilopascal`]) and a [`Sensor`]
+//!   ([`TakkTileFingertip`]).
+//! - [`sim`]: rubber contact mechanics — indentation, uniaxial rubber compression and a
+//!   Gaussian spread kernel whose width follows the rubber thickness ([`ContactModel`]).
+//! - [`objects`]: the four wooden shapes and any polygon ([`SimObject`], [`ObjectKind`]).
+//! - [`scanner`]: the arm as a [`Gripper`] with `"tap"` and `"raster_scan"` primitives
+//!   ([`R12Scanner`], [`ScanConfig`] with the coarse and fine presets, [`TapConfig`],
+//!   [`ScanResult`], [`scan_from_recording`], [`simulate_scans`]).
+//!
+//! Everything is deterministic given its seed.
+//!
+//! ```
+//! use tactile_hw::takktile::{ObjectKind, R12Scanner, ScanConfig, SimObject, TakkTileSpec};
+//! let mut arm = R12Scanner::new(TakkTileSpec::paper_units(), Default::default(), 7).unwrap();
+//! arm.place(Some(SimObject::random_placement(ObjectKind::Circle, [0.0, 0.0], [99.0, 95.0], 7).unwrap()));
+//! let result = arm.scan(&ScanConfig::coarse()).unwrap();
+//! assert_eq!((result.scan.rows(), result.scan.cols(), result.scan.n_taxels()), (20, 34, 6));
+//! ```
+//!
+//! [`Sensor`]: tactile_core::Sensor
+//! [`Gripper`]: tactile_core::Gripper
+
+pub mod objects;
+pub mod scanner;
+pub mod sim;
+pub mod spec;
+
+pub use objects::{ObjectKind, SimObject};
+pub use scanner::{
+    R12Scanner, ScanConfig, ScanResult, TapConfig, scan_from_recording, simulate_scans,
+};
+pub use sim::ContactModel;
+pub use spec::{TakkTileFingertip, TakkTileSpec};
