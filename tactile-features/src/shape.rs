@@ -47,42 +47,64 @@ impl ShapeClass {
 
 /// Unchecked parameters of the shape estimator.
 ///
-/// The sharp-edge decision (the paper only says it compares "the pressure reading values of
-/// the taxels at that specified point (pixel) with its near points") is this rule: around a
-/// significant point take the disc of radius R = max(`neighbourhood` × r_eq, 1.5 × the
-/// larger pixel pitch), r_eq = √(object area / π). Its *fill* is the mean contact
-/// occupancy of the pixels in the disc, where a pixel's occupancy is its mean taxel reading
-/// above the air baseline divided by the object's median contrast, clipped to [0, 1]. On a
-/// smooth boundary (a circle) the disc is about half full (≈ 0.45–0.5); at a corner of
-/// interior angle α it is about α / 360° full (square 0.25, pentagon 0.30, plus a bias
-/// because the frame pixels lie just inside the object). The point is a *sharp edge* when
-/// its fill is at most `fill_max` and the simplified outline turns by at least
-/// `min_turn_deg` there.
+/// Paper 4 only says the edge decision compares "the pressure reading values of the taxels
+/// at that specified point (pixel) with its near points", deciding "whether it's a sharp
+/// edge, as in a square, or fine edge, as in a circle". The rule implemented here:
+///
+/// * **reach** L = `neighbourhood` × r_eq, where r_eq = √(object area / π) is the
+///   equivalent radius (area = region pixels × pitch_x × pitch_y);
+/// * **local turning angle** of a frame point: the angle between the chords to the first
+///   frame points at least L away on either side along the ring. On a circle of radius r it
+///   is about L / r rad (0.5 rad ≈ 29° for the default), at a corner of a polygon it is the
+///   exterior angle (pentagon 72°, square 90°, triangle ≥ 90°) as long as L is shorter than
+///   the sides;
+/// * each Douglas–Peucker vertex is moved to the frame point with the largest local turning
+///   angle within L of it (comparison with its near points);
+/// * **disc fill** from the taxel readings: a pixel's occupancy is its mean taxel reading
+///   above the air baseline (per-taxel median over the mask's air pixels) divided by the
+///   object's median contrast, clipped to [0, 1]; the fill of a point is the mean
+///   occupancy of the pixels within R = max(L, 1.5 × the larger pitch). On a straight edge
+///   or a smooth curve the disc is about half full (more when the mask is eroded relative
+///   to the readings, as with the strict every-taxel rule), at a convex corner of interior
+///   angle α about α / 360° full, at a concave corner (a notch) more than half; the
+///   reference is the median fill over all frame points;
+/// * the vertices with the largest turning angle (merged when closer than max(L, R)) are
+///   the significant points, at most `max_significant`;
+/// * a significant point is a **sharp edge** when its turning angle is at least
+///   `min_turn_deg` and its fill at most `fill_ratio` × the reference.
+///
+/// The defaults (T = 5, L = 0.5 r_eq, 52°, ratio 1, 5 points) were chosen from first
+/// principles (52° lies between the circle's ≈ 29° and the pentagon's 72°) and checked on
+/// rasterized ideal shapes (`tests/shape_experiment.rs`, table in the README); they were
+/// not fitted to the paper's results.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ShapeParams {
-    /// T of paper 4's ε = T/100 × outline length (paper: T ∈ {3, 5, 10, 20, 30}). See the
-    /// crate README for why the default is 3 and not the paper's 20.
+    /// T of paper 4's ε = T/100 × outline length (paper: T ∈ {3, 5, 10, 20, 30}; default
+    /// 5). See the crate README for why the default is not the paper's best, 20.
     pub t_percent: f64,
     /// How many significant points (lowest fill first, merged within R) are examined
     /// (paper: 5).
     pub max_significant: usize,
-    /// Disc radius of the fill measure, as a fraction of the object's equivalent radius.
+    /// Reach L of the local turning angle, as a fraction of the object's equivalent radius
+    /// (default 0.5).
     pub neighbourhood: f64,
-    /// Largest fill of a sharp edge, in (0, 1).
-    pub fill_max: f64,
-    /// Smallest turning angle of the simplified outline at a sharp edge, degrees [0, 180).
+    /// A sharp edge's disc fill is at most `fill_ratio` × the median fill of all frame
+    /// points (default 1: less full than a typical boundary point, which a convex corner
+    /// is and a concave one is not). Must be > 0.
+    pub fill_ratio: f64,
+    /// Smallest local turning angle of a sharp edge, degrees in [0, 180) (default 52).
     pub min_turn_deg: f64,
 }
 
 impl Default for ShapeParams {
     fn default() -> Self {
         Self {
-            t_percent: 3.0,
+            t_percent: 5.0,
             max_significant: 5,
-            neighbourhood: 0.4,
-            fill_max: 0.40,
-            min_turn_deg: 30.0,
+            neighbourhood: 0.5,
+            fill_ratio: 1.0,
+            min_turn_deg: 52.0,
         }
     }
 }
@@ -108,8 +130,12 @@ impl ParamGuard for ShapeParams {
                 "must be finite and > 0",
             ));
         }
-        if !(self.fill_max > 0.0 && self.fill_max < 1.0) {
-            return Err(Error::param("fill_max", self.fill_max, "must be in (0, 1)"));
+        if !(self.fill_ratio.is_finite() && self.fill_ratio > 0.0) {
+            return Err(Error::param(
+                "fill_ratio",
+                self.fill_ratio,
+                "must be finite and > 0",
+            ));
         }
         if !(self.min_turn_deg >= 0.0 && self.min_turn_deg < 180.0) {
             return Err(Error::param(
@@ -132,9 +158,10 @@ pub struct ShapeEstimate {
     pub simplified: Vec<usize>,
     /// The tolerance used, mm.
     pub epsilon_mm: f64,
-    /// Fill of the disc around each simplified vertex (see [`ShapeParams`]).
+    /// Disc fill at each simplified vertex (see [`ShapeParams`]).
     pub fill: Vec<f64>,
-    /// Turning angle of the simplified outline at each simplified vertex, degrees.
+    /// Local turning angle of the outer frame at each simplified vertex, degrees (see
+    /// [`ShapeParams`]).
     pub turn_deg: Vec<f64>,
     /// The major points examined (Fig. 9 C), in outline order.
     pub significant: Vec<[f64; 2]>,
@@ -144,6 +171,8 @@ pub struct ShapeEstimate {
     pub sharp_edges: usize,
     /// The estimated shape.
     pub shape: ShapeClass,
+    /// Median disc fill over all frame points (the level of a typical boundary point).
+    pub boundary_fill: f64,
     /// True when the fill used the taxel readings; false when the scan showed no contrast
     /// between object and air and the binary mask was used instead.
     pub used_taxels: bool,
@@ -197,49 +226,75 @@ impl ShapeEstimator {
         let (px, py) = (mean_pitch(&scan.x_mm), mean_pitch(&scan.y_mm));
         let r_eq = (frame.region_pixels as f64 * px * py / std::f64::consts::PI).sqrt();
         let radius = (p.neighbourhood * r_eq).max(1.5 * px.max(py));
-        let fill: Vec<f64> = simplified
-            .iter()
-            .map(|&i| disc_fill(&occ, scan, frame.pixels[i], radius))
-            .collect();
-        let m = simplified.len();
-        let turn_deg: Vec<f64> = (0..m)
-            .map(|k| {
-                if m < 3 {
-                    return 180.0;
-                }
-                let a = outline[simplified[(k + m - 1) % m]];
-                let b = outline[simplified[k]];
-                let c = outline[simplified[(k + 1) % m]];
-                let u = [b[0] - a[0], b[1] - a[1]];
-                let w = [c[0] - b[0], c[1] - b[1]];
+        let reach = p.neighbourhood * r_eq;
+        let dist =
+            |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+        let n_out = outline.len();
+        // local turning angle of every frame point: chords to the first frame points at
+        // least `reach` away on either side along the ring (at most half the ring each way)
+        let frame_turn: Vec<f64> = (0..n_out)
+            .map(|i| {
+                let v = outline[i];
+                let walk = |step: usize| {
+                    let mut j = i;
+                    for _ in 0..n_out / 2 {
+                        j = (j + step) % n_out;
+                        if dist(outline[j], v) >= reach {
+                            break;
+                        }
+                    }
+                    outline[j]
+                };
+                let a = walk(n_out - 1);
+                let c = walk(1);
+                let u = [v[0] - a[0], v[1] - a[1]];
+                let w = [c[0] - v[0], c[1] - v[1]];
                 let cross = u[0] * w[1] - u[1] * w[0];
                 let dot = u[0] * w[0] + u[1] * w[1];
                 cross.abs().atan2(dot).to_degrees()
             })
             .collect();
+        // snap each simplified vertex to the sharpest frame point within `reach` of it
+        let snapped: Vec<usize> = simplified
+            .iter()
+            .map(|&i| {
+                (0..n_out)
+                    .filter(|&j| dist(outline[j], outline[i]) < reach)
+                    .max_by(|&a, &b| frame_turn[a].total_cmp(&frame_turn[b]).then(b.cmp(&a)))
+                    .unwrap_or(i)
+            })
+            .collect();
+        let turn_deg: Vec<f64> = snapped.iter().map(|&j| frame_turn[j]).collect();
+        let frame_fill: Vec<f64> = frame
+            .pixels
+            .iter()
+            .map(|&q| disc_fill(&occ, scan, q, radius))
+            .collect();
+        let boundary_fill = median(frame_fill.clone()).unwrap_or(0.5);
+        let fill: Vec<f64> = snapped.iter().map(|&j| frame_fill[j]).collect();
+        let m = simplified.len();
 
-        // lowest fill first, merging points closer than the disc radius
+        // sharpest first, merging points closer than the reach
         let mut order: Vec<usize> = (0..m).collect();
-        order.sort_by(|&a, &b| fill[a].total_cmp(&fill[b]).then(a.cmp(&b)));
+        order.sort_by(|&a, &b| turn_deg[b].total_cmp(&turn_deg[a]).then(a.cmp(&b)));
         let mut chosen: Vec<usize> = Vec::new();
         for k in order {
             if chosen.len() == p.max_significant {
                 break;
             }
-            let q = outline[simplified[k]];
-            let near = chosen.iter().any(|&j| {
-                let o = outline[simplified[j]];
-                ((q[0] - o[0]).powi(2) + (q[1] - o[1]).powi(2)).sqrt() <= radius
-            });
-            if !near {
+            let q = outline[snapped[k]];
+            if !chosen
+                .iter()
+                .any(|&j| dist(q, outline[snapped[j]]) < reach.max(radius))
+            {
                 chosen.push(k);
             }
         }
-        chosen.sort_unstable();
-        let significant = chosen.iter().map(|&k| outline[simplified[k]]).collect();
+        chosen.sort_by_key(|&k| snapped[k]);
+        let significant = chosen.iter().map(|&k| outline[snapped[k]]).collect();
         let sharp: Vec<bool> = chosen
             .iter()
-            .map(|&k| fill[k] <= p.fill_max && turn_deg[k] >= p.min_turn_deg)
+            .map(|&k| turn_deg[k] >= p.min_turn_deg && fill[k] <= p.fill_ratio * boundary_fill)
             .collect();
         let sharp_edges = sharp.iter().filter(|&&s| s).count();
         Ok(ShapeEstimate {
@@ -252,27 +307,29 @@ impl ShapeEstimator {
             sharp,
             sharp_edges,
             shape: ShapeClass::from_sharp_edges(sharp_edges),
+            boundary_fill,
             used_taxels,
         })
     }
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
 }
 
 /// Per-pixel contact occupancy in [0, 1] from the taxel readings (see [`ShapeParams`]);
 /// falls back to the binary mask when the object shows no contrast over the air.
 fn occupancy(mask: &Array2<bool>, scan: &RasterScan) -> (Array2<f64>, bool) {
     let (rows, cols, nt) = scan.taxels.dim();
-    let median = |mut v: Vec<f64>| -> Option<f64> {
-        if v.is_empty() {
-            return None;
-        }
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        Some(if n % 2 == 1 {
-            v[n / 2]
-        } else {
-            0.5 * (v[n / 2 - 1] + v[n / 2])
-        })
-    };
     let baseline: Vec<f64> = (0..nt)
         .map(|t| {
             let air: Vec<f64> = mask
@@ -337,8 +394,8 @@ fn disc_fill(occ: &Array2<f64>, scan: &RasterScan, at: (usize, usize), radius: f
 ///    ([`outer_frame`]);
 /// 2. closed-ring Douglas–Peucker ([`douglas_peucker_closed`]) with
 ///    ε = T/100 × outline length ([`paper_epsilon`]) gives the significant points;
-/// 3. the significant points with the lowest disc fill (up to
-///    [`ShapeParams::max_significant`], merged within the disc radius) are the major points;
+/// 3. the sharpest significant points (up to [`ShapeParams::max_significant`], paper: 5)
+///    are the major points (Fig. 9 C);
 /// 4. each is a sharp edge or not by the rule documented on [`ShapeParams`];
 /// 5. the count of sharp edges gives the [`ShapeClass`] (0 = circle).
 ///

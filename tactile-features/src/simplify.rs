@@ -127,8 +127,12 @@ pub fn douglas_peucker(points: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
 /// what OpenCV's `approxPolyDP(closed = true)` does at heart: it first splits the ring at
 /// two far-apart points — `a`, the point farthest from point 0, and `b`, the point farthest
 /// from `a` (first index on ties) — then simplifies the two arcs `a → b` and `b → a`
-/// (wrapping) as open polylines. A clean k-gon gives its k corners. Unlike OpenCV, there is
-/// no final "collinear clean-up" pass and distances are to segments (see the module docs).
+/// (wrapping) as open polylines; a clean-up pass then drops every kept vertex whose
+/// neighbourhood between its two kept neighbours lies within ε of the segment joining them
+/// (OpenCV has a similar final pass). A clean k-gon gives its k corners, whatever the
+/// start point. Distances are to segments (see the module docs), and the clean-up never
+/// breaks the ε guarantee, so it is looser than OpenCV's and may leave a vertex OpenCV
+/// drops.
 ///
 /// # Arguments
 /// * `ring` — the ring's points in order, *without* repeating the first point at the end
@@ -141,7 +145,8 @@ pub fn douglas_peucker(points: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
 /// when every point coincides. At least two indices otherwise (`a` and `b`).
 ///
 /// # Complexity
-/// As [`douglas_peucker`], plus two O(N) passes and one O(N) copy.
+/// As [`douglas_peucker`], plus two O(N) passes, one O(N) copy and O(N) per clean-up
+/// pass (usually one or two passes; O(N·K) worst case for K kept vertices).
 ///
 /// # Example
 /// ```
@@ -191,13 +196,54 @@ pub fn douglas_peucker_closed(ring: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
     let mut stack = Vec::with_capacity(64);
     dp_mark(&rot, 0, bb, eps2, &mut keep, &mut stack);
     dp_mark(&rot, bb, n, eps2, &mut keep, &mut stack);
-    let mut out: Vec<usize> = keep[..n]
+    // indices into `rot`, in ring order starting at `a`
+    let mut kept: Vec<usize> = keep[..n]
         .iter()
         .enumerate()
-        .filter_map(|(i, &k)| k.then_some((i + a) % n))
+        .filter_map(|(i, &k)| k.then_some(i))
         .collect();
+    prune_ring(&rot[..n], &mut kept, eps2);
+    let mut out: Vec<usize> = kept.into_iter().map(|i| (i + a) % n).collect();
     out.sort_unstable();
     out
+}
+
+/// Clean-up pass of the closed variant: drop a kept vertex when every ring point between
+/// its two kept neighbours (the vertex included) lies within ε of the segment joining the
+/// neighbours, until nothing changes; never below 3 vertices. This keeps the ε guarantee
+/// and removes the non-corner vertex that DP keeps when an edge is parallel to the chord
+/// it is split from (a regular pentagon's edge is parallel to a diagonal).
+fn prune_ring(ring: &[[f64; 2]], kept: &mut Vec<usize>, eps2: f64) {
+    let n = ring.len();
+    loop {
+        let mut changed = false;
+        let mut k = 0;
+        while kept.len() > 3 && k < kept.len() {
+            let m = kept.len();
+            let (s, e) = (kept[(k + m - 1) % m], kept[(k + 1) % m]);
+            let (a, b) = (ring[s], ring[e]);
+            let mut i = (s + 1) % n;
+            let mut ok = true;
+            while i != e {
+                // a NaN distance also refuses the removal
+                let d2 = seg_dist2(ring[i], a, b);
+                if d2.is_nan() || d2 > eps2 {
+                    ok = false;
+                    break;
+                }
+                i = (i + 1) % n;
+            }
+            if ok {
+                kept.remove(k);
+                changed = true;
+            } else {
+                k += 1;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
 }
 
 /// Length of an outline as paper 4 defines it: Σ_{i=1}^{N−1} D(P_{i+1}, P_i), the N − 1
