@@ -1,2 +1,212 @@
-//! The `tactile` command-line tool.
-fn main() {}
+//! The `tactile` command-line tool: list devices, reproduce the papers, evaluate classifiers
+//! on any dataset, export datasets for the Python peers.
+//!
+//! Exit codes: 0 on success, 2 with a one-line reason on bad arguments or files, 1 when a
+//! run itself fails.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use tactile_eval::cli;
+
+/// Robotic tactile object recognition: devices, paper reproductions, evaluation.
+#[derive(Debug, Parser)]
+#[command(name = "tactile", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// List the devices, descriptors and classifiers that are available.
+    Devices,
+    /// Reproduce a paper on the built-in simulated devices and write report.md + results.json.
+    Reproduce(ReproduceArgs),
+    /// Cross-validate classifiers on a dataset file and write results.json + report.md.
+    Eval(EvalArgs),
+    /// Convert a dataset file to a tabular CSV (for the Python peers), optionally with folds.
+    Export(ExportArgs),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Paper {
+    Paper1,
+    Paper2,
+    Paper3,
+    Paper4,
+    Paper5,
+    All,
+}
+
+#[derive(Debug, Args)]
+struct ReproduceArgs {
+    /// Which paper (or all).
+    #[arg(value_enum)]
+    paper: Paper,
+    /// Output directory (one sub-directory per paper).
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Seed of every random thing (simulators, folds, initialisations).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Smaller runs (fewer restarts and scans) for a quick look.
+    #[arg(long)]
+    quick: bool,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum NpyKindArg {
+    /// (N, F) feature vectors.
+    Tabular,
+    /// (N, T, C) series (or (N, C, T) with --channels-first).
+    Sequences,
+    /// (N, H, W) images.
+    Images,
+}
+
+#[derive(Debug, Args)]
+struct DataArgs {
+    /// Dataset file: a CSV table, a `.npy`/`.npy.gz` array (needs --labels), or a tactile dataset JSON.
+    #[arg(long)]
+    data: PathBuf,
+    /// Labels CSV for a `.npy` array (one row per sample).
+    #[arg(long)]
+    labels: Option<PathBuf>,
+    /// Name of the class column (in the CSV table or the labels CSV).
+    #[arg(long, default_value = "label")]
+    label_col: String,
+    /// Name of the group column (physical object or trial), if any.
+    #[arg(long)]
+    group_col: Option<String>,
+    /// How to read a 3-D `.npy` array: images (N, H, W) are flattened row-major, sequences
+    /// (N, T, C) are flattened time-major.
+    #[arg(long, value_enum, default_value = "images")]
+    npy_kind: NpyKindArg,
+    /// The `.npy` array is (N, C, T) instead of (N, T, C).
+    #[arg(long)]
+    channels_first: bool,
+}
+
+#[derive(Debug, Args)]
+struct EvalArgs {
+    #[command(flatten)]
+    data: DataArgs,
+    /// Comma-separated classifier names (see `tactile devices`), e.g. `gaussian_nb,knn,svm`.
+    #[arg(long, value_delimiter = ',', required_unless_present = "config")]
+    classifiers: Vec<String>,
+    /// JSON experiment file: `{"classifiers": [{"name": "knn", "params": {"k": 3}}]}`.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Number of folds.
+    #[arg(long, default_value_t = 10)]
+    folds: usize,
+    /// Keep every group (physical object / trial) inside one fold.
+    #[arg(long)]
+    grouped: bool,
+    /// Seed of the fold assignment and of the classifiers.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Output directory for results.json, report.md and the plots.
+    #[arg(long, default_value = "out/eval")]
+    out: PathBuf,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Debug, Args)]
+struct ExportArgs {
+    #[command(flatten)]
+    data: DataArgs,
+    /// Output CSV (features..., label[, group]).
+    #[arg(long)]
+    out: PathBuf,
+    /// Also write the group column.
+    #[arg(long)]
+    with_group: bool,
+    /// Also write a `fold` column with the test fold of every sample, for this many folds.
+    #[arg(long)]
+    folds: Option<usize>,
+    /// Folds keep groups together.
+    #[arg(long)]
+    grouped: bool,
+    /// Seed of the fold assignment.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Devices => cli::devices(),
+        Command::Reproduce(a) => {
+            let papers: Vec<u8> = match a.paper {
+                Paper::Paper1 => vec![1],
+                Paper::Paper2 => vec![2],
+                Paper::Paper3 => vec![3],
+                Paper::Paper4 => vec![4],
+                Paper::Paper5 => vec![5],
+                Paper::All => vec![1, 2, 3, 4, 5],
+            };
+            cli::reproduce(
+                &papers,
+                &tactile_eval::reproduce::ReproduceOptions {
+                    out_dir: a.out,
+                    seed: a.seed,
+                    quick: a.quick,
+                    force: a.force,
+                },
+            )
+        }
+        Command::Eval(a) => cli::eval(&cli::EvalRequest {
+            data: to_source(&a.data),
+            classifiers: a.classifiers,
+            config: a.config,
+            folds: a.folds,
+            grouped: a.grouped,
+            seed: a.seed,
+            out_dir: a.out,
+            force: a.force,
+        }),
+        Command::Export(a) => cli::export(&cli::ExportRequest {
+            data: to_source(&a.data),
+            out: a.out,
+            with_group: a.with_group,
+            folds: a.folds,
+            grouped: a.grouped,
+            seed: a.seed,
+            force: a.force,
+        }),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("tactile: {}", e.message);
+            ExitCode::from(e.code)
+        }
+    }
+}
+
+fn to_source(d: &DataArgs) -> cli::DataSource {
+    cli::DataSource {
+        data: d.data.clone(),
+        labels: d.labels.clone(),
+        label_col: d.label_col.clone(),
+        group_col: d.group_col.clone(),
+        npy_kind: match d.npy_kind {
+            NpyKindArg::Tabular => tactile_eval::io::NpyKind::Tabular,
+            NpyKindArg::Sequences => tactile_eval::io::NpyKind::Sequences,
+            NpyKindArg::Images => tactile_eval::io::NpyKind::Images,
+        },
+        channels_first: d.channels_first,
+    }
+}

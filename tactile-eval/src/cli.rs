@@ -1,0 +1,374 @@
+//! The commands of the `tactile` binary, as library functions so they are tested like any
+//! other code. Every failure is a [`CliError`] with the exit code the binary returns:
+//! 2 for bad arguments or files (a one-line reason), 1 for a run that failed.
+
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Deserialize;
+use tactile_core::{PluginConfig, Registry, TabularDataset};
+
+use crate::io::{self, CsvOptions, Dataset, ExportOptions, NpyKind, NpyOptions};
+use crate::report::{self, ExperimentResults, PlotLinks};
+use crate::reproduce::{self, ReproduceOptions};
+use crate::split::{Splitter, fold_ids};
+use crate::{EvalError, cv, metrics};
+
+/// A failed command: exit code and a one-line message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CliError {
+    /// Process exit code (2: bad input, 1: the run failed).
+    pub code: u8,
+    /// One line, no trailing newline.
+    pub message: String,
+}
+
+impl CliError {
+    fn input(e: impl std::fmt::Display) -> Self {
+        Self {
+            code: 2,
+            message: one_line(&e.to_string()),
+        }
+    }
+
+    fn run(e: impl std::fmt::Display) -> Self {
+        Self {
+            code: 1,
+            message: one_line(&e.to_string()),
+        }
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Map a library error to an exit code: problems with the user's files, arguments or
+/// existing outputs are input errors (2); everything else is a failed run (1).
+fn classify(e: EvalError) -> CliError {
+    match &e {
+        EvalError::Format { .. }
+        | EvalError::WouldOverwrite { .. }
+        | EvalError::Io { .. }
+        | EvalError::Split { .. }
+        | EvalError::Core(_) => CliError::input(e),
+        _ => CliError::run(e),
+    }
+}
+
+/// Result of a command.
+pub type CliResult = std::result::Result<(), CliError>;
+
+/// How to read the data file.
+#[derive(Debug, Clone)]
+pub struct DataSource {
+    /// CSV table, `.npy`/`.npy.gz` array (with `labels`), or a tactile dataset JSON.
+    pub data: PathBuf,
+    /// Labels CSV for an array.
+    pub labels: Option<PathBuf>,
+    /// Class column name.
+    pub label_col: String,
+    /// Group column name.
+    pub group_col: Option<String>,
+    /// How to read a 3-D array.
+    pub npy_kind: NpyKind,
+    /// The array is (N, C, T).
+    pub channels_first: bool,
+}
+
+/// `tactile eval` arguments.
+#[derive(Debug, Clone)]
+pub struct EvalRequest {
+    /// The data.
+    pub data: DataSource,
+    /// Classifier names (default parameters).
+    pub classifiers: Vec<String>,
+    /// Experiment file with classifier configs (used instead of / in addition to `classifiers`).
+    pub config: Option<PathBuf>,
+    /// Number of folds.
+    pub folds: usize,
+    /// Keep groups inside one fold.
+    pub grouped: bool,
+    /// Seed of the folds.
+    pub seed: u64,
+    /// Output directory.
+    pub out_dir: PathBuf,
+    /// Overwrite existing outputs.
+    pub force: bool,
+}
+
+/// `tactile export` arguments.
+#[derive(Debug, Clone)]
+pub struct ExportRequest {
+    /// The data.
+    pub data: DataSource,
+    /// Output CSV.
+    pub out: PathBuf,
+    /// Also write the group column.
+    pub with_group: bool,
+    /// Also write the test fold of every sample for this many folds.
+    pub folds: Option<usize>,
+    /// Folds keep groups together.
+    pub grouped: bool,
+    /// Seed of the folds.
+    pub seed: u64,
+    /// Overwrite an existing output file.
+    pub force: bool,
+}
+
+/// An experiment file for `tactile eval --config`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentFile {
+    /// Classifiers to cross-validate, in order.
+    pub classifiers: Vec<PluginConfig>,
+}
+
+fn is_npy(p: &Path) -> bool {
+    let s = p.to_string_lossy().to_ascii_lowercase();
+    s.ends_with(".npy") || s.ends_with(".npy.gz")
+}
+
+fn is_json(p: &Path) -> bool {
+    let s = p.to_string_lossy().to_ascii_lowercase();
+    s.ends_with(".json") || s.ends_with(".json.gz")
+}
+
+/// Read any supported data file.
+///
+/// # Errors
+/// A [`CliError`] with code 2 naming the file and what is wrong with it.
+pub fn load(src: &DataSource) -> std::result::Result<Dataset, CliError> {
+    if is_npy(&src.data) {
+        let labels = src.labels.as_ref().ok_or_else(|| CliError {
+            code: 2,
+            message: format!("{} is an array: give its labels CSV with --labels", src.data.display()),
+        })?;
+        let mut opts = NpyOptions::new(src.npy_kind);
+        opts.class_col = src.label_col.clone();
+        opts.group_col = src.group_col.clone();
+        opts.channels_first = src.channels_first;
+        io::read_npy_dataset(&src.data, labels, &opts).map_err(classify)
+    } else if is_json(&src.data) {
+        io::read_dataset(&src.data).map_err(classify)
+    } else {
+        let mut opts = CsvOptions::with_label(src.label_col.clone());
+        opts.group_col = src.group_col.clone();
+        io::read_csv_table(&src.data, &opts).map(Dataset::Tabular).map_err(classify)
+    }
+}
+
+/// Any dataset as a table: images are flattened row-major, equal-length sequences
+/// time-major (`t{t}_{channel}` features).
+///
+/// # Errors
+/// Code 2 for sequences of different lengths (they need a descriptor first).
+pub fn to_tabular(d: Dataset) -> std::result::Result<TabularDataset, CliError> {
+    match d {
+        Dataset::Tabular(t) => Ok(t),
+        Dataset::Images(i) => Ok(i.flatten()),
+        Dataset::Sequences(s) => {
+            let len = s.sequences.first().map_or(0, |q| q.nrows());
+            if let Some((i, q)) = s.sequences.iter().enumerate().find(|(_, q)| q.nrows() != len) {
+                return Err(CliError {
+                    code: 2,
+                    message: format!(
+                        "sequence {i} has {} time steps but sequence 0 has {len}: variable-length sequences need a descriptor before tabular classifiers",
+                        q.nrows()
+                    ),
+                });
+            }
+            let c = s.channel_names.len();
+            let mut x = ndarray::Array2::zeros((s.sequences.len(), len * c));
+            for (i, q) in s.sequences.iter().enumerate() {
+                for (k, v) in q.iter().enumerate() {
+                    x[[i, k]] = *v;
+                }
+            }
+            let names = (0..len)
+                .flat_map(|t| s.channel_names.iter().map(move |n| format!("t{t}_{n}")))
+                .collect();
+            TabularDataset::new(x, names, s.labels).map_err(CliError::input)
+        }
+    }
+}
+
+/// The registry with every built-in plug-in of the workspace.
+///
+/// # Errors
+/// Code 1 if two crates register the same name (a bug).
+fn registry() -> std::result::Result<Registry, CliError> {
+    crate::default_registry().map_err(CliError::run)
+}
+
+/// `tactile devices`: print what is available.
+///
+/// # Errors
+/// Code 1 on a registry bug.
+pub fn devices() -> CliResult {
+    let reg = registry()?;
+    let mut out = String::new();
+    let mut section = |title: &str, rows: Vec<(&str, &str)>| {
+        out.push_str(&format!("{title}:\n"));
+        if rows.is_empty() {
+            out.push_str("  (none yet)\n");
+        }
+        for (n, s) in rows {
+            out.push_str(&format!("  {n:<24} {s}\n"));
+        }
+    };
+    section("grippers (simulated; real transports behind the `serial` feature)", reg.grippers.summaries());
+    section("sensors", reg.sensors.summaries());
+    section("recording descriptors", reg.recording_descriptors.summaries());
+    section("image descriptors", reg.image_descriptors.summaries());
+    section("classifiers", reg.classifiers.summaries());
+    section("regressors", reg.regressors.summaries());
+    section("transductive classifiers", reg.transductive.summaries());
+    print!("{out}");
+    for p in 1..=5u8 {
+        match reproduce::status(p) {
+            Ok(()) => println!("paper {p}: tactile reproduce paper{p}"),
+            Err(why) => println!("paper {p}: {why}"),
+        }
+    }
+    Ok(())
+}
+
+/// `tactile reproduce`: run each paper's reproduction; unimplemented papers are reported,
+/// not failed.
+///
+/// # Errors
+/// The first failed reproduction.
+pub fn reproduce(papers: &[u8], opts: &ReproduceOptions) -> CliResult {
+    for &p in papers {
+        match reproduce::status(p) {
+            Err(why) => println!("paper {p}: skipped — {why}"),
+            Ok(()) => {
+                let summary = reproduce::run(p, opts).map_err(classify)?;
+                println!("{}", summary.text);
+                for f in &summary.files {
+                    println!("  wrote {}", f.display());
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn progress_bar(len: u64, msg: String) -> ProgressBar {
+    let pb = ProgressBar::new(len);
+    pb.set_style(
+        ProgressStyle::with_template("{msg:<16} [{bar:30}] {pos}/{len} folds {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb.set_message(msg);
+    pb
+}
+
+/// `tactile eval`: cross-validate classifiers and write `results.json`, `report.md` and
+/// SVG plots into the output directory.
+///
+/// # Errors
+/// Code 2 for bad files, unknown classifiers, impossible splits or existing outputs
+/// without `force`; code 1 when a classifier fails.
+pub fn eval(req: &EvalRequest) -> CliResult {
+    let reg = registry()?;
+    let mut configs: Vec<PluginConfig> = req.classifiers.iter().filter(|s| !s.is_empty()).map(PluginConfig::named).collect();
+    if let Some(path) = &req.config {
+        let text = std::fs::read_to_string(path).map_err(|e| CliError::input(EvalError::io(path, e)))?;
+        let file: ExperimentFile =
+            serde_json::from_str(&text).map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+        configs.extend(file.classifiers);
+    }
+    if configs.is_empty() {
+        return Err(CliError::input("no classifier given: use --classifiers or --config"));
+    }
+    // Build every classifier before reading data, so a typo fails fast.
+    let classifiers = configs
+        .iter()
+        .map(|c| reg.classifiers.build(c).map(|b| (c.name.clone(), b)))
+        .collect::<tactile_core::Result<Vec<_>>>()
+        .map_err(CliError::input)?;
+    let out = &req.out_dir;
+    let json_path = out.join("results.json");
+    let md_path = out.join("report.md");
+    for p in [&json_path, &md_path] {
+        if p.exists() && !req.force {
+            return Err(classify(EvalError::WouldOverwrite { path: p.clone() }));
+        }
+    }
+    let data = to_tabular(load(&req.data)?)?;
+    let splitter = if req.grouped {
+        Splitter::GroupedStratified { k: req.folds, shuffle: true, seed: req.seed }
+    } else {
+        Splitter::Stratified { k: req.folds, shuffle: true, seed: req.seed }
+    };
+    for w in splitter.warnings(&data.labels) {
+        eprintln!("tactile: warning: {w}");
+    }
+    let folds = splitter.split(&data.labels).map_err(classify)?;
+    std::fs::create_dir_all(out).map_err(|e| CliError::input(EvalError::io(out, e)))?;
+    let mut results = ExperimentResults::new(
+        format!("tactile eval: {}", req.data.data.display()),
+        report::DatasetInfo::from_dataset(req.data.data.display().to_string(), &data),
+        report::ProtocolInfo::new(&splitter, folds.len(), "per classifier (see names)"),
+    );
+    let mut plots = PlotLinks::default();
+    for (name, clf) in &classifiers {
+        let pb = progress_bar(folds.len() as u64, name.clone());
+        let outcome = cv::cross_validate_with_progress(clf.as_ref(), &data, &folds, &|done, _| pb.set_position(done as u64))
+            .map_err(CliError::run)?;
+        pb.finish_and_clear();
+        let mut res = cv::summarize(&outcome, &data.labels).map_err(CliError::run)?;
+        res.name = name.clone();
+        let cm_file = format!("confusion_{name}.svg");
+        report::confusion_heatmap_svg(out.join(&cm_file), &format!("{name}: confusion (row %)"), &data.labels.class_names, &res.confusion_row_percent, req.force)
+            .map_err(classify)?;
+        plots.confusion.insert(name.clone(), cm_file);
+        let curves: Vec<(String, metrics::RocCurve)> = metrics::one_vs_rest_roc(&data.labels.y, outcome.scores.view())
+            .map_err(CliError::run)?
+            .into_iter()
+            .zip(&data.labels.class_names)
+            .filter_map(|(c, n)| c.map(|c| (n.clone(), c)))
+            .collect();
+        if !curves.is_empty() {
+            let roc_file = format!("roc_{name}.svg");
+            report::roc_curves_svg(out.join(&roc_file), &format!("{name}: one-vs-rest ROC"), &curves, req.force).map_err(classify)?;
+            plots.roc.insert(name.clone(), roc_file);
+        }
+        println!(
+            "{name:<16} accuracy {:.4}  (fold mean {:.4} ± {:.4})  {:.3} s",
+            res.accuracy, res.fold_accuracy_mean, res.fold_accuracy_std, outcome.wall_seconds
+        );
+        results.classifiers.push(res);
+    }
+    report::write_json(&json_path, &results, req.force).map_err(classify)?;
+    let md = report::markdown_report(&results, None, &plots);
+    report::write_markdown(&md_path, &md, req.force).map_err(classify)?;
+    println!("wrote {} and {}", json_path.display(), md_path.display());
+    Ok(())
+}
+
+/// `tactile export`: write a dataset as a CSV table the peers read, optionally with the
+/// test fold of every sample.
+///
+/// # Errors
+/// Code 2 for bad files, impossible splits or an existing output without `force`.
+pub fn export(req: &ExportRequest) -> CliResult {
+    let data = to_tabular(load(&req.data)?)?;
+    let mut opts = if req.with_group { ExportOptions::default() } else { ExportOptions::for_peers() };
+    if let Some(k) = req.folds {
+        let splitter = if req.grouped {
+            Splitter::GroupedStratified { k, shuffle: true, seed: req.seed }
+        } else {
+            Splitter::Stratified { k, shuffle: true, seed: req.seed }
+        };
+        let folds = splitter.split(&data.labels).map_err(classify)?;
+        let ids = fold_ids(&folds, data.n_samples()).map_err(classify)?;
+        opts.extra_columns.push(("fold".into(), ids.iter().map(|i| i.to_string()).collect()));
+    }
+    io::write_csv_table(&req.out, &data, &opts, req.force).map_err(classify)?;
+    println!("wrote {} ({} samples × {} features)", req.out.display(), data.n_samples(), data.n_features());
+    Ok(())
+}
