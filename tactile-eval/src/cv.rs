@@ -1,1 +1,615 @@
-//! (being written)
+//! The cross-validation runner: fit a [`Classifier`] on every training fold, score and
+//! predict the test fold, and pool the out-of-fold predictions and per-class scores (as
+//! paper 1's 10-fold protocol and the peer script `p1_classifiers_cv.py` do); plus a plain
+//! train/test evaluation and [`summarize`], which turns an outcome into the
+//! [`ClassifierResult`] of `results.json`.
+//!
+//! Folds run one after another in order, so a run is deterministic given deterministic
+//! classifiers.
+//!
+//! Score columns are the *dataset's* classes (`labels.n_classes()`), whatever classes a
+//! training fold happened to hold. A class absent from a training fold gets
+//! [`ABSENT_PROBABILITY`] (0) for probability scores and [`ABSENT_DECISION`] (`f64::MIN`,
+//! the lowest finite score, so it ranks last in a ROC curve) for decision values.
+
+use std::time::Instant;
+
+use ndarray::{Array2, ArrayView2};
+use tactile_core::{Classifier, FittedClassifier, Labels, ScoreKind, TabularDataset};
+
+use crate::metrics::{ConfusionMatrix, accuracy, mean_std, one_vs_rest_auc};
+use crate::report::{ClassifierResult, PerClass, Timings};
+use crate::split::{Fold, fold_ids};
+use crate::{EvalError, Result};
+
+/// Probability given to a class the training fold did not contain.
+pub const ABSENT_PROBABILITY: f64 = 0.0;
+/// Decision value given to a class the training fold did not contain.
+pub const ABSENT_DECISION: f64 = f64::MIN;
+
+/// Pooled out-of-fold results of one classifier.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CvOutcome {
+    /// Classifier name.
+    pub classifier: String,
+    /// Predicted class of every evaluated sample (for [`cross_validate`], every sample of
+    /// the dataset, out of fold; for [`train_test`], every test sample).
+    pub predictions: Vec<usize>,
+    /// Samples × `n_classes` of the dataset: scores in global class columns (see the
+    /// module docs for classes missing from a training fold).
+    pub scores: Array2<f64>,
+    /// What the scores are.
+    pub score_kind: ScoreKind,
+    /// The test fold each row was evaluated in (all 0 for [`train_test`]).
+    pub fold_of_sample: Vec<usize>,
+    /// Accuracy of each test fold, in fold order.
+    pub fold_accuracy: Vec<f64>,
+    /// Fitting time summed over folds, seconds.
+    pub fit_seconds: f64,
+    /// Scoring + predicting time summed over folds, seconds.
+    pub predict_seconds: f64,
+    /// Wall time of the whole run, seconds.
+    pub wall_seconds: f64,
+}
+
+/// [`cross_validate_with_progress`] without a progress callback.
+///
+/// # Errors
+/// As [`cross_validate_with_progress`].
+pub fn cross_validate(
+    clf: &dyn Classifier,
+    data: &TabularDataset,
+    folds: &[Fold],
+) -> Result<CvOutcome> {
+    cross_validate_with_progress(clf, data, folds, &|_, _| {})
+}
+
+/// Cross-validate `clf` on `data` over `folds`, which must partition the samples (every
+/// sample in exactly one test fold, e.g. from [`crate::split::Splitter::split`] with a
+/// k-fold or leave-one-group-out splitter). `progress(done, total)` is called after each
+/// fold.
+///
+/// Complexity: the classifier's fit + predict cost per fold, plus O(n · c) bookkeeping.
+///
+/// ```
+/// # use ndarray::array;
+/// # use tactile_core::{Labels, TabularDataset};
+/// # use tactile_eval::{cv::cross_validate, split::Fold};
+/// // any Classifier works; see the tests for a nearest-centroid one
+/// # fn demo(clf: &dyn tactile_core::Classifier, data: &TabularDataset, folds: &[Fold]) {
+/// let out = cross_validate(clf, data, folds).unwrap();
+/// assert_eq!(out.predictions.len(), data.n_samples());
+/// assert_eq!(out.scores.ncols(), data.labels.n_classes());
+/// # }
+/// ```
+///
+/// # Errors
+/// [`EvalError::Split`] when a fold is invalid or the folds are not a partition;
+/// [`EvalError::Core`] when the dataset is invalid; [`EvalError::Fold`] when the
+/// classifier fails on a fold (e.g. one class only in its training part) or breaks its
+/// contract (wrong score shape, a class outside the dataset's classes).
+pub fn cross_validate_with_progress(
+    clf: &dyn Classifier,
+    data: &TabularDataset,
+    folds: &[Fold],
+    progress: &dyn Fn(usize, usize),
+) -> Result<CvOutcome> {
+    let start = Instant::now();
+    data.validate()?;
+    let n = data.n_samples();
+    if folds.is_empty() {
+        return Err(EvalError::Split {
+            reason: "no folds given".into(),
+        });
+    }
+    for f in folds {
+        f.validate(n)?;
+    }
+    let ids = fold_ids(folds, n).map_err(|e| match e {
+        EvalError::Split { reason } => EvalError::Split {
+            reason: format!(
+                "{reason}; cross_validate needs a partition (use holdout_folds for repeated hold-outs)"
+            ),
+        },
+        other => other,
+    })?;
+    let n_classes = data.labels.n_classes();
+    let mut predictions = vec![0usize; n];
+    let mut scores = Array2::<f64>::zeros((n, n_classes));
+    let mut kind = None;
+    let mut fold_accuracy = Vec::with_capacity(folds.len());
+    let (mut fit_s, mut pred_s) = (0.0, 0.0);
+    for (j, fold) in folds.iter().enumerate() {
+        let train = data.select(&fold.train);
+        let test_x = data.x.select(ndarray::Axis(0), &fold.test);
+        let r = fit_and_score(clf, &train, test_x.view(), n_classes, j)?;
+        fit_s += r.fit_s;
+        pred_s += r.predict_s;
+        check_kind(&mut kind, r.kind, clf.name(), j)?;
+        let mut hits = 0usize;
+        for (row, &i) in fold.test.iter().enumerate() {
+            predictions[i] = r.predictions[row];
+            scores.row_mut(i).assign(&r.scores.row(row));
+            hits += usize::from(r.predictions[row] == data.labels.y[i]);
+        }
+        fold_accuracy.push(hits as f64 / fold.test.len() as f64);
+        progress(j + 1, folds.len());
+    }
+    Ok(CvOutcome {
+        classifier: clf.name().to_string(),
+        predictions,
+        scores,
+        score_kind: kind.unwrap_or(ScoreKind::Probability),
+        fold_of_sample: ids,
+        fold_accuracy,
+        fit_seconds: fit_s,
+        predict_seconds: pred_s,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Fit on `train`, evaluate on `test` (e.g. paper 4's fixed train/test objects). The
+/// outcome has one row per test sample and one fold.
+///
+/// # Errors
+/// [`EvalError::Core`] when a dataset is invalid, the test set is empty, or the two
+/// disagree in features or class names; [`EvalError::Fold`] (fold 0) when the
+/// classifier fails.
+pub fn train_test(
+    clf: &dyn Classifier,
+    train: &TabularDataset,
+    test: &TabularDataset,
+) -> Result<CvOutcome> {
+    let start = Instant::now();
+    train.validate()?;
+    test.validate()?;
+    if test.n_samples() == 0 {
+        return Err(EvalError::Core(tactile_core::Error::Empty {
+            what: "test set".into(),
+        }));
+    }
+    if train.n_features() != test.n_features() {
+        return Err(EvalError::Core(tactile_core::Error::shape(
+            "features of the test set vs the training set",
+            train.n_features(),
+            test.n_features(),
+        )));
+    }
+    if train.labels.class_names != test.labels.class_names {
+        return Err(EvalError::Core(tactile_core::Error::shape(
+            "class names of the test set vs the training set",
+            train.labels.class_names.join(","),
+            test.labels.class_names.join(","),
+        )));
+    }
+    let n_classes = train.labels.n_classes();
+    let r = fit_and_score(clf, train, test.x.view(), n_classes, 0)?;
+    let acc = accuracy(&test.labels.y, &r.predictions)?;
+    Ok(CvOutcome {
+        classifier: clf.name().to_string(),
+        predictions: r.predictions,
+        scores: r.scores,
+        score_kind: r.kind,
+        fold_of_sample: vec![0; test.n_samples()],
+        fold_accuracy: vec![acc],
+        fit_seconds: r.fit_s,
+        predict_seconds: r.predict_s,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Evaluate each fold as its own train/test split (for repeated random hold-outs, whose
+/// test sets overlap). Outcome `j` has the rows of `folds[j].test`, in that order.
+///
+/// # Errors
+/// As [`train_test`]; [`EvalError::Split`] for an invalid fold. A failure on fold `j` is
+/// reported as [`EvalError::Fold`] with `fold = j`.
+pub fn holdout_folds(
+    clf: &dyn Classifier,
+    data: &TabularDataset,
+    folds: &[Fold],
+) -> Result<Vec<CvOutcome>> {
+    data.validate()?;
+    folds
+        .iter()
+        .enumerate()
+        .map(|(j, f)| {
+            f.validate(data.n_samples())?;
+            let train = data.select(&f.train);
+            let test = data.select(&f.test);
+            train_test(clf, &train, &test)
+                .map(|mut o| {
+                    o.fold_of_sample = vec![j; test.n_samples()];
+                    o
+                })
+                .map_err(|e| match e {
+                    EvalError::Fold {
+                        classifier, source, ..
+                    } => EvalError::Fold {
+                        classifier,
+                        fold: j,
+                        source,
+                    },
+                    other => other,
+                })
+        })
+        .collect()
+}
+
+/// Build the `results.json` record of an outcome: pooled accuracy, fold mean ± std
+/// (population), confusion counts and row %, per-class TPR / FPR / one-vs-rest AUC from
+/// the pooled scores, timings. `labels` are the true labels of the outcome's rows (the
+/// dataset's for [`cross_validate`], the test set's for [`train_test`]).
+///
+/// # Errors
+/// [`EvalError::Core`] when the labels and the outcome differ in length or classes, or
+/// there are no samples.
+pub fn summarize(outcome: &CvOutcome, labels: &Labels) -> Result<ClassifierResult> {
+    if outcome.scores.ncols() != labels.n_classes() {
+        return Err(EvalError::Core(tactile_core::Error::shape(
+            "score columns vs classes",
+            labels.n_classes(),
+            outcome.scores.ncols(),
+        )));
+    }
+    let acc = accuracy(&labels.y, &outcome.predictions)?;
+    let cm = ConfusionMatrix::new(&labels.y, &outcome.predictions, &labels.class_names)?;
+    let auc = one_vs_rest_auc(&labels.y, outcome.scores.view())?;
+    let (tpr, fpr) = (cm.tpr(), cm.fpr());
+    let support = labels.class_counts();
+    let per_class = (0..labels.n_classes())
+        .map(|c| PerClass {
+            class: labels.class_names[c].clone(),
+            support: support[c],
+            tpr: tpr[c],
+            fpr: fpr[c],
+            auc: auc[c],
+        })
+        .collect();
+    let (mean, std) = if outcome.fold_accuracy.is_empty() {
+        (acc, 0.0)
+    } else {
+        mean_std(&outcome.fold_accuracy)
+    };
+    Ok(ClassifierResult {
+        name: outcome.classifier.clone(),
+        score_kind: outcome.score_kind,
+        accuracy: acc,
+        fold_accuracy: outcome.fold_accuracy.clone(),
+        fold_accuracy_mean: mean,
+        fold_accuracy_std: std,
+        confusion_row_percent: cm.row_percent(),
+        confusion_counts: cm.counts,
+        per_class,
+        timings: Timings {
+            fit_s: outcome.fit_seconds,
+            predict_s: outcome.predict_seconds,
+            wall_s: outcome.wall_seconds,
+        },
+    })
+}
+
+struct FoldRun {
+    predictions: Vec<usize>,
+    scores: Array2<f64>,
+    kind: ScoreKind,
+    fit_s: f64,
+    predict_s: f64,
+}
+
+fn fold_err(clf: &dyn Classifier, fold: usize, source: tactile_core::Error) -> EvalError {
+    EvalError::Fold {
+        classifier: clf.name().to_string(),
+        fold,
+        source,
+    }
+}
+
+fn check_kind(
+    seen: &mut Option<ScoreKind>,
+    kind: ScoreKind,
+    name: &str,
+    fold: usize,
+) -> Result<()> {
+    match seen {
+        Some(k) if *k != kind => Err(EvalError::Fold {
+            classifier: name.to_string(),
+            fold,
+            source: tactile_core::Error::unsupported(
+                format!("score kind {kind:?} after {k:?} in earlier folds"),
+                name,
+            ),
+        }),
+        _ => {
+            *seen = Some(kind);
+            Ok(())
+        }
+    }
+}
+
+fn fit_and_score(
+    clf: &dyn Classifier,
+    train: &TabularDataset,
+    test_x: ArrayView2<'_, f64>,
+    n_classes: usize,
+    fold: usize,
+) -> Result<FoldRun> {
+    let t0 = Instant::now();
+    let model: Box<dyn FittedClassifier> = clf
+        .fit(train.x.view(), &train.labels.y)
+        .map_err(|e| fold_err(clf, fold, e))?;
+    let fit_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let s = model.scores(test_x).map_err(|e| fold_err(clf, fold, e))?;
+    let predictions = model.predict(test_x).map_err(|e| fold_err(clf, fold, e))?;
+    let predict_s = t1.elapsed().as_secs_f64();
+    let classes = model.classes();
+    let m = test_x.nrows();
+    if s.values.nrows() != m || s.values.ncols() != classes.len() || predictions.len() != m {
+        return Err(fold_err(
+            clf,
+            fold,
+            tactile_core::Error::shape(
+                "scores / predictions of the fitted model (contract violation)",
+                format!("{m} × {} and {m}", classes.len()),
+                format!(
+                    "{} × {} and {}",
+                    s.values.nrows(),
+                    s.values.ncols(),
+                    predictions.len()
+                ),
+            ),
+        ));
+    }
+    tactile_core::check_labels(classes, n_classes).map_err(|e| fold_err(clf, fold, e))?;
+    tactile_core::check_labels(&predictions, n_classes).map_err(|e| fold_err(clf, fold, e))?;
+    let fill = match s.kind {
+        ScoreKind::Probability => ABSENT_PROBABILITY,
+        ScoreKind::Decision => ABSENT_DECISION,
+    };
+    let mut scores = Array2::from_elem((m, n_classes), fill);
+    for (k, &c) in classes.iter().enumerate() {
+        scores.column_mut(c).assign(&s.values.column(k));
+    }
+    Ok(FoldRun {
+        predictions,
+        scores,
+        kind: s.kind,
+        fit_s,
+        predict_s,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::split::Splitter;
+    use ndarray::array;
+    use serde::{Deserialize, Serialize};
+    use tactile_core::Scores;
+
+    /// Nearest centroid with softmax(-distance²) probabilities; defined here so these
+    /// tests do not depend on tactile-learn.
+    #[derive(Debug)]
+    struct Centroid;
+
+    #[derive(Debug, Serialize, Deserialize)]
+    struct CentroidModel {
+        classes: Vec<usize>,
+        centroids: Vec<Vec<f64>>,
+    }
+
+    impl Classifier for Centroid {
+        fn name(&self) -> &str {
+            "centroid"
+        }
+        fn fit(
+            &self,
+            x: ArrayView2<'_, f64>,
+            y: &[usize],
+        ) -> tactile_core::Result<Box<dyn FittedClassifier>> {
+            let classes = tactile_core::check_fit_input(x, y)?;
+            let centroids = classes
+                .iter()
+                .map(|&c| {
+                    let rows: Vec<usize> = (0..y.len()).filter(|&i| y[i] == c).collect();
+                    (0..x.ncols())
+                        .map(|j| rows.iter().map(|&i| x[[i, j]]).sum::<f64>() / rows.len() as f64)
+                        .collect()
+                })
+                .collect();
+            Ok(Box::new(CentroidModel { classes, centroids }))
+        }
+    }
+
+    #[typetag::serde(name = "test_centroid_cv")]
+    impl FittedClassifier for CentroidModel {
+        fn name(&self) -> &str {
+            "centroid"
+        }
+        fn classes(&self) -> &[usize] {
+            &self.classes
+        }
+        fn n_features(&self) -> usize {
+            self.centroids[0].len()
+        }
+        fn scores(&self, x: ArrayView2<'_, f64>) -> tactile_core::Result<Scores> {
+            tactile_core::check_predict_input(x, self.n_features())?;
+            let mut v = Array2::zeros((x.nrows(), self.classes.len()));
+            for (i, row) in x.outer_iter().enumerate() {
+                let d: Vec<f64> = self
+                    .centroids
+                    .iter()
+                    .map(|c| c.iter().zip(row).map(|(a, b)| (a - b) * (a - b)).sum())
+                    .collect();
+                let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
+                let e: Vec<f64> = d.iter().map(|di| (-(di - m)).exp()).collect();
+                let s: f64 = e.iter().sum();
+                for k in 0..e.len() {
+                    v[[i, k]] = e[k] / s;
+                }
+            }
+            Ok(Scores {
+                kind: ScoreKind::Probability,
+                values: v,
+            })
+        }
+    }
+
+    fn data() -> TabularDataset {
+        let x = array![
+            [0.0, 0.0],
+            [0.2, 0.1],
+            [0.1, 0.3],
+            [5.0, 5.0],
+            [5.2, 4.9],
+            [4.8, 5.1],
+            [0.1, 5.0],
+            [0.3, 5.2],
+            [2.4, 2.6] // ambiguous, nearer class 0/1 boundary
+        ];
+        let labels = Labels::with_groups(
+            vec!["a".into(), "b".into(), "c".into()],
+            vec![0, 0, 0, 1, 1, 1, 2, 2, 1],
+            ["o1", "o1", "o2", "o3", "o3", "o4", "o5", "o6", "o4"]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+        )
+        .unwrap();
+        TabularDataset::new(x, vec!["f0".into(), "f1".into()], labels).unwrap()
+    }
+
+    #[test]
+    fn no_folds_and_non_partition_folds_are_errors() {
+        let d = data();
+        assert!(cross_validate(&Centroid, &d, &[]).is_err());
+        let f = vec![Fold::from_test(vec![0, 3, 6], 9)];
+        let e = cross_validate(&Centroid, &d, &f).unwrap_err();
+        assert!(e.to_string().contains("holdout_folds"), "{e}");
+        let bad = vec![Fold {
+            train: vec![0, 1],
+            test: vec![1],
+        }];
+        assert!(cross_validate(&Centroid, &d, &bad).is_err());
+    }
+
+    #[test]
+    fn one_class_training_fold_names_the_fold() {
+        let d = data();
+        // fold 1 trains on class-0 samples only
+        let folds = vec![
+            Fold::from_test(vec![0, 1, 2], 9),
+            Fold::from_test(vec![3, 4, 5, 6, 7, 8], 9),
+        ];
+        let e = cross_validate(&Centroid, &d, &folds).unwrap_err();
+        assert!(matches!(e, EvalError::Fold { fold: 1, .. }), "{e}");
+        assert!(e.to_string().contains("only one class"), "{e}");
+    }
+
+    #[test]
+    fn absent_class_gets_zero_probability_and_everything_pools() {
+        let d = data();
+        // class 2 (rows 6, 7) is entirely in fold 0's test set
+        let folds = vec![
+            Fold::from_test(vec![0, 3, 6, 7], 9),
+            Fold::from_test(vec![1, 2, 4, 5, 8], 9),
+        ];
+        let calls = std::cell::Cell::new(0);
+        let out = cross_validate_with_progress(&Centroid, &d, &folds, &|done, total| {
+            assert_eq!(total, 2);
+            calls.set(done);
+        })
+        .unwrap();
+        assert_eq!(calls.get(), 2);
+        assert_eq!(out.scores.dim(), (9, 3));
+        assert_eq!(out.scores[[6, 2]], ABSENT_PROBABILITY);
+        assert_eq!(out.scores[[0, 2]], ABSENT_PROBABILITY);
+        assert!(out.predictions[6] != 2 && out.predictions[7] != 2);
+        assert_eq!(out.fold_of_sample, vec![0, 1, 1, 0, 1, 1, 0, 0, 1]);
+        for row in out.scores.outer_iter() {
+            assert!((row.sum() - 1.0).abs() < 1e-12);
+        }
+        let r = summarize(&out, &d.labels).unwrap();
+        assert_eq!(r.per_class[2].tpr, 0.0);
+        assert_eq!(r.confusion_counts.iter().flatten().sum::<usize>(), 9);
+        assert_eq!(r.fold_accuracy.len(), 2);
+        // class 2's two samples score 0 for class 2, tied with the two other fold-0 rows
+        // and below the five rows of fold 1: AUC = (2 · 2 · ½) / (2 · 7) = 1/7
+        assert!((r.per_class[2].auc.unwrap() - 1.0 / 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stratified_cv_of_separable_data_is_perfect_and_deterministic() {
+        let d = data();
+        let folds = Splitter::KFold {
+            k: 3,
+            shuffle: true,
+            seed: 4,
+        }
+        .split(&d.labels)
+        .unwrap();
+        let a = cross_validate(&Centroid, &d, &folds);
+        let b = cross_validate(&Centroid, &d, &folds);
+        match (a, b) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a.predictions, b.predictions);
+                assert_eq!(a.scores, b.scores);
+                let r = summarize(&a, &d.labels).unwrap();
+                assert!((0.0..=1.0).contains(&r.accuracy));
+                let (m, _) = mean_std(&a.fold_accuracy);
+                assert!((r.fold_accuracy_mean - m).abs() < 1e-15);
+            }
+            // a fold may train on one class only; then both runs fail the same way
+            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+            _ => panic!("non-deterministic"),
+        }
+    }
+
+    #[test]
+    fn train_test_checks_shapes_and_names() {
+        let d = data();
+        let train = d.select(&[0, 1, 3, 4, 6]);
+        let test = d.select(&[2, 5, 7]);
+        let out = train_test(&Centroid, &train, &test).unwrap();
+        assert_eq!(out.predictions, vec![0, 1, 2]);
+        assert_eq!(out.fold_accuracy, vec![1.0]);
+        let r = summarize(&out, &test.labels).unwrap();
+        assert_eq!(r.accuracy, 1.0);
+        assert_eq!(r.per_class[0].auc, Some(1.0));
+        let empty = d.select(&[]);
+        assert!(train_test(&Centroid, &train, &empty).is_err());
+        let mut renamed = test.clone();
+        renamed.labels.class_names[0] = "z".into();
+        assert!(train_test(&Centroid, &train, &renamed).is_err());
+        let narrow = TabularDataset::new(
+            array![[1.0]],
+            vec!["f".into()],
+            Labels::new(d.labels.class_names.clone(), vec![0]).unwrap(),
+        )
+        .unwrap();
+        assert!(train_test(&Centroid, &train, &narrow).is_err());
+    }
+
+    #[test]
+    fn holdout_folds_evaluates_overlapping_tests() {
+        let d = data();
+        let folds = vec![
+            Fold::from_test(vec![2, 5, 7], 9),
+            Fold::from_test(vec![2, 4, 6], 9),
+        ];
+        let outs = holdout_folds(&Centroid, &d, &folds).unwrap();
+        assert_eq!(outs.len(), 2);
+        assert_eq!(outs[1].fold_of_sample, vec![1, 1, 1]);
+        assert_eq!(outs[1].predictions.len(), 3);
+    }
+
+    #[test]
+    fn summarize_rejects_mismatched_labels() {
+        let d = data();
+        let train = d.select(&[0, 1, 3, 4, 6]);
+        let test = d.select(&[2, 5, 7]);
+        let out = train_test(&Centroid, &train, &test).unwrap();
+        assert!(summarize(&out, &d.labels).is_err());
+    }
+}

@@ -51,6 +51,17 @@ pub enum EvalError {
         /// Why, and what input it needs.
         reason: String,
     },
+    /// A classifier failed while fitting or predicting one fold of an evaluation.
+    #[error("{classifier} failed on fold {fold}: {source}")]
+    Fold {
+        /// The classifier's name.
+        classifier: String,
+        /// 0-based fold number.
+        fold: usize,
+        /// The classifier's error.
+        #[source]
+        source: tactile_core::Error,
+    },
     /// Drawing a plot failed.
     #[error("plot {}: {reason}", path.display())]
     Plot {

@@ -183,7 +183,7 @@ fn ratio(a: usize, b: usize) -> f64 {
 }
 
 /// A receiver operating characteristic curve: points `(fpr[i], tpr[i])` for the rule
-/// "positive when score >= thresholds[i]"; `thresholds[0]` is `+inf` (the empty rule,
+/// "positive when `score >= thresholds[i]`"; `thresholds[0]` is `+inf` (the empty rule,
 /// point (0, 0)) and thresholds decrease. Serialized `inf` becomes JSON `null`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RocCurve {
