@@ -26,7 +26,9 @@
 //! [`Gripper`]: tactile_core::Gripper
 
 pub mod objects;
+pub mod procedure;
 pub mod scanner;
+pub mod serial;
 pub mod sim;
 pub mod spec;
 

@@ -44,15 +44,14 @@
 use serde::{Deserialize, Serialize};
 use tactile_core::ndarray::{Array2, Array3};
 use tactile_core::{
-    Action, Error, Frame, Gripper, JointSpec, ObjectId, PadReading, PadSpec, RasterScan, Recording,
-    Result, Sensor,
+    Action, Error, Frame, Gripper, JointSpec, ObjectId, PadSpec, RasterScan, Recording, Result,
 };
 
 use super::objects::{DEFAULT_THICKNESS_MM, ObjectKind, SimObject};
-use super::sim::{ContactModel, DEFAULT_CELL_MM};
+use super::procedure::{ScannerPhysics, ScannerShell};
+use super::sim::ContactModel;
 use super::spec::{
-    DEFAULT_MAX_INDENTATION_MM, N_TAXELS, PAD_NAME, PAPER_MAX_KPA, PAPER_THRESHOLD_KPA,
-    TakkTileFingertip, TakkTileSpec,
+    DEFAULT_MAX_INDENTATION_MM, N_TAXELS, PAPER_MAX_KPA, PAPER_THRESHOLD_KPA, TakkTileSpec,
 };
 
 /// Name of the scanner device.
@@ -377,14 +376,8 @@ impl ScanResult {
 /// ```
 #[derive(Debug, Clone)]
 pub struct R12Scanner {
-    fingertip: TakkTileFingertip,
-    contact: ContactModel,
-    tap: TapConfig,
-    threshold: f64,
-    joints: Vec<JointSpec>,
-    pads: Vec<PadSpec>,
-    object: Option<SimObject>,
-    trial: u32,
+    physics: ScannerPhysics,
+    shell: ScannerShell,
 }
 
 impl R12Scanner {
@@ -393,162 +386,67 @@ impl R12Scanner {
     /// # Errors
     /// [`Error::InvalidParam`] for a bad spec or tap config.
     pub fn new(spec: TakkTileSpec, tap: TapConfig, seed: u64) -> Result<Self> {
-        tap.check()?;
-        let contact = ContactModel::new(&spec, DEFAULT_CELL_MM)?;
-        let threshold = spec.threshold_at_fraction(tap.stop_fraction);
-        let fingertip = TakkTileFingertip::new(spec, seed)?;
-        let w = tap.workspace_mm;
-        let joint = |name: &str, min: f64, max: f64| JointSpec {
-            name: name.into(),
-            min,
-            max,
-            prismatic: true,
-        };
-        let joints = vec![
-            joint("x_mm", w[0], w[2]),
-            joint("y_mm", w[1], w[3]),
-            joint("z_mm", 0.0, tap.z_start_mm),
-        ];
-        let pads = vec![fingertip.pad().clone()];
-        Ok(Self {
-            fingertip,
-            contact,
-            tap,
-            threshold,
-            joints,
-            pads,
-            object: None,
-            trial: 0,
-        })
+        let shell = ScannerShell::new(DEVICE_NAME, &spec, tap)?;
+        let physics = ScannerPhysics::new(spec, tap.travel_speed_mm_per_s, seed)?;
+        Ok(Self { physics, shell })
     }
 
     /// Put an object on the table (or clear it with `None`).
     pub fn place(&mut self, object: Option<SimObject>) {
-        self.object = object;
+        self.physics.place(object);
     }
 
     /// The object on the table.
     pub fn object(&self) -> Option<&SimObject> {
-        self.object.as_ref()
+        self.physics.object()
     }
 
     /// The tap settings.
     pub fn tap_config(&self) -> &TapConfig {
-        &self.tap
+        &self.shell.tap
     }
 
     /// The fingertip spec.
     pub fn spec(&self) -> &TakkTileSpec {
-        self.fingertip.takktile_spec()
+        self.physics.spec()
     }
 
     /// The reading a taxel must exceed to stop a tap, in the spec's unit.
     pub fn stop_threshold(&self) -> f64 {
-        self.threshold
+        self.shell.threshold
     }
 
     /// The contact model.
     pub fn contact_model(&self) -> &ContactModel {
-        &self.contact
+        self.physics.contact_model()
+    }
+
+    /// The simulated arm (pose, clock, object).
+    pub fn physics(&self) -> &ScannerPhysics {
+        &self.physics
     }
 
     fn check_object(&self) -> Result<()> {
-        if let Some(o) = &self.object
-            && o.thickness_mm >= self.tap.z_start_mm
+        if let Some(o) = self.physics.object()
+            && o.thickness_mm >= self.shell.tap.z_start_mm
         {
             return Err(Error::param(
                 "object thickness_mm",
                 o.thickness_mm,
                 format!(
                     "the finger starts its taps at z = {} mm; raise z_start_mm above the object",
-                    self.tap.z_start_mm
+                    self.shell.tap.z_start_mm
                 ),
             ));
         }
         Ok(())
     }
 
-    fn check_xy(&self, x: f64, y: f64) -> Result<()> {
-        let w = self.tap.workspace_mm;
-        if !(x >= w[0] && x <= w[2] && y >= w[1] && y <= w[3]) {
-            return Err(Error::param(
-                "tap position (x_mm, y_mm)",
-                format!("({x}, {y})"),
-                format!("must lie inside the workspace {w:?}"),
-            ));
-        }
-        Ok(())
-    }
-
-    /// One tap at `(x, y)`; calls `frame` for every descent step with (z, readings) and
-    /// returns the number of steps.
-    fn run_tap(&mut self, x: f64, y: f64, mut frame: impl FnMut(f64, [f64; N_TAXELS])) -> usize {
-        let cov = self.contact.coverage(self.object.as_ref(), x, y);
-        let top = self.object.as_ref().map_or(0.0, |o| o.thickness_mm);
-        let n = self.tap.n_steps();
-        for k in 0..n {
-            let z = self.tap.z_start_mm - k as f64 * self.tap.dz_mm;
-            let p = self.contact.pressure_kpa(&cov, top - z);
-            // Finite by construction (finite spec and geometry).
-            self.fingertip
-                .set_pressure_kpa(p)
-                .expect("contact pressures are finite");
-            let v = self.fingertip.sample();
-            frame(z, v);
-            if v.iter().any(|&r| r > self.threshold) {
-                return k + 1;
-            }
-        }
-        n
-    }
-
-    fn frame(&self, t: f64, x: f64, y: f64, z: f64, v: [f64; N_TAXELS]) -> Frame {
-        Frame {
-            time_s: t,
-            pads: vec![PadReading {
-                pad: PAD_NAME.into(),
-                unit: self.spec().unit,
-                values: v.to_vec(),
-            }],
-            joint_positions: vec![x, y, z],
-            joint_torques: vec![],
-        }
-    }
-
     fn object_id(&self) -> Option<ObjectId> {
-        self.object.as_ref().map(|o| ObjectId {
+        self.physics.object().map(|o| ObjectId {
             class: o.class.clone(),
             instance: o.class.clone(),
         })
-    }
-
-    /// Run a raster scan and return frames (one per pixel) and stop heights.
-    fn raster(&mut self, cfg: &ScanConfig) -> Result<(Vec<Frame>, Vec<f64>)> {
-        cfg.check()?;
-        self.check_object()?;
-        let (lo, hi) = cfg.tap_area_mm();
-        self.check_xy(lo[0], lo[1])?;
-        self.check_xy(hi[0], hi[1])?;
-        let period = 1.0 / self.spec().rate_hz;
-        let mut t = 0.0;
-        let mut prev: Option<(f64, f64)> = None;
-        let mut frames = Vec::with_capacity(cfg.n_pixels());
-        let mut stops = Vec::with_capacity(cfg.n_pixels());
-        for i in 0..cfg.n_pixels() {
-            let (x, y) = cfg.pixel_xy_mm(i);
-            if let Some((px, py)) = prev {
-                t += (x - px).hypot(y - py) / self.tap.travel_speed_mm_per_s;
-            }
-            let mut last = (self.tap.z_start_mm, [0.0; N_TAXELS]);
-            let n = self.run_tap(x, y, |z, v| last = (z, v));
-            t += (n - 1) as f64 * period;
-            frames.push(self.frame(t, x, y, last.0, last.1));
-            stops.push(last.0);
-            // Retract at the same speed before travelling.
-            t += n as f64 * period;
-            prev = Some((x, y));
-        }
-        Ok((frames, stops))
     }
 
     /// Scan the table on the grid `cfg`.
@@ -559,24 +457,57 @@ impl R12Scanner {
     /// [`Error::InvalidParam`] for a bad grid, a grid outside the workspace, or an object
     /// thicker than the tap's start height.
     pub fn scan(&mut self, cfg: &ScanConfig) -> Result<ScanResult> {
-        let (frames, stops) = self.raster(cfg)?;
-        let n = frames.len();
-        let mut taxels = Array3::zeros((cfg.rows, cfg.cols, N_TAXELS));
-        for (i, f) in frames.iter().enumerate() {
-            for (t, &v) in f.pads[0].values.iter().enumerate() {
-                taxels[[i / cfg.cols, i % cfg.cols, t]] = v;
-            }
-        }
-        debug_assert_eq!(n, cfg.n_pixels());
-        let scan = RasterScan::new(cfg.x_mm(), cfg.y_mm(), taxels, self.spec().unit)?;
+        self.check_object()?;
+        let frames = self.shell.raster(&mut self.physics, cfg)?;
+        let (scan, stops) = assemble(&frames, cfg, self.spec().unit)?;
         Ok(ScanResult {
             scan,
-            object: self.object.clone(),
+            object: self.physics.object().cloned(),
             config: *cfg,
-            stop_z_mm: Array2::from_shape_vec((cfg.rows, cfg.cols), stops)
-                .expect("one stop per pixel"),
+            stop_z_mm: stops,
         })
     }
+}
+
+/// Pixel frames (row-major, as [`ScannerShell::raster`] returns them) to a scan and the
+/// stop heights.
+pub(crate) fn assemble(
+    frames: &[Frame],
+    cfg: &ScanConfig,
+    unit: tactile_core::Unit,
+) -> Result<(RasterScan, Array2<f64>)> {
+    if frames.len() != cfg.n_pixels() {
+        return Err(Error::shape(
+            "pixel frames of the scan",
+            cfg.n_pixels(),
+            frames.len(),
+        ));
+    }
+    let mut taxels = Array3::zeros((cfg.rows, cfg.cols, N_TAXELS));
+    let mut stops = Array2::zeros((cfg.rows, cfg.cols));
+    for (i, f) in frames.iter().enumerate() {
+        let (r, c) = (i / cfg.cols, i % cfg.cols);
+        let values = &f
+            .pads
+            .first()
+            .ok_or_else(|| Error::shape("pads of a pixel frame", 1, 0))?
+            .values;
+        if values.len() != N_TAXELS {
+            return Err(Error::shape(
+                "taxels of a pixel frame",
+                N_TAXELS,
+                values.len(),
+            ));
+        }
+        for (t, &v) in values.iter().enumerate() {
+            taxels[[r, c, t]] = v;
+        }
+        stops[[r, c]] = f.joint_positions.get(2).copied().unwrap_or(f64::NAN);
+    }
+    Ok((
+        RasterScan::new(cfg.x_mm(), cfg.y_mm(), taxels, unit)?,
+        stops,
+    ))
 }
 
 impl Gripper for R12Scanner {
@@ -585,56 +516,23 @@ impl Gripper for R12Scanner {
     }
 
     fn joints(&self) -> &[JointSpec] {
-        &self.joints
+        &self.shell.joints
     }
 
     fn pads(&self) -> &[PadSpec] {
-        &self.pads
+        &self.shell.pads
     }
 
     fn primitives(&self) -> Vec<String> {
-        vec!["tap".into(), "raster_scan".into()]
+        ScannerShell::primitives()
     }
 
     fn execute(&mut self, action: &Action) -> Result<Recording> {
-        let frames = match action.primitive.as_str() {
-            "tap" => {
-                let [x, y] = action.configuration[..] else {
-                    return Err(Error::param(
-                        "tap configuration",
-                        format!("{:?}", action.configuration),
-                        "expected [x_mm, y_mm]",
-                    ));
-                };
-                self.check_xy(x, y)?;
-                self.check_object()?;
-                let period = 1.0 / self.spec().rate_hz;
-                let mut raw = Vec::new();
-                self.run_tap(x, y, |z, v| raw.push((z, v)));
-                raw.iter()
-                    .enumerate()
-                    .map(|(k, &(z, v))| self.frame(k as f64 * period, x, y, z, v))
-                    .collect()
-            }
-            "raster_scan" => {
-                let cfg = ScanConfig::from_configuration(&action.configuration)?;
-                self.raster(&cfg)?.0
-            }
-            other => {
-                return Err(Error::unsupported(
-                    format!("action primitive `{other}` (known: tap, raster_scan)"),
-                    DEVICE_NAME,
-                ));
-            }
-        };
-        self.trial += 1;
-        Ok(Recording {
-            device: DEVICE_NAME.into(),
-            object: self.object_id(),
-            action: action.clone(),
-            trial: self.trial - 1,
-            frames,
-        })
+        if ScannerShell::primitives().contains(&action.primitive) {
+            self.check_object()?;
+        }
+        let object = self.object_id();
+        Ok(self.shell.execute(&mut self.physics, action, object)?)
     }
 }
 
