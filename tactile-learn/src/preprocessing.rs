@@ -505,6 +505,63 @@ mod tests {
     }
 
     #[test]
+    fn registry_factories_follow_the_standardize_convention() {
+        let mut reg = Registry::new();
+        crate::naive_bayes::register(&mut reg).unwrap();
+        crate::kde_nb::register(&mut reg).unwrap();
+        crate::knn::register(&mut reg).unwrap();
+        crate::decision_tree::register(&mut reg).unwrap();
+        assert_eq!(
+            reg.classifiers.names(),
+            vec!["decision_tree", "gaussian_nb", "kde_nb", "knn"]
+        );
+        let x = array![[0.0, 1.0], [0.1, 1.2], [5.0, 3.0], [5.2, 3.1], [4.9, 2.9]];
+        let y = [0, 0, 1, 1, 1];
+        let model_tag = |name: &str, params: serde_json::Value| {
+            let cfg = tactile_core::PluginConfig::with_params(name, params);
+            let clf = reg.classifiers.build(&cfg).unwrap();
+            assert_eq!(clf.name(), name);
+            let m = clf.fit(x.view(), &y).unwrap();
+            serde_json::to_value(&m).unwrap()["model"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        };
+        assert_eq!(
+            model_tag("knn", serde_json::json!({"k": 3})),
+            "standardized"
+        );
+        assert_eq!(
+            model_tag("knn", serde_json::json!({"k": 3, "standardize": false})),
+            "knn"
+        );
+        assert_eq!(
+            model_tag("decision_tree", serde_json::json!({})),
+            "decision_tree"
+        );
+        assert_eq!(
+            model_tag("gaussian_nb", serde_json::json!({})),
+            "gaussian_nb"
+        );
+        assert_eq!(
+            model_tag("kde_nb", serde_json::json!({"standardize": true})),
+            "standardized"
+        );
+        for name in ["knn", "decision_tree", "gaussian_nb", "kde_nb"] {
+            let cfg = tactile_core::PluginConfig::with_params(name, serde_json::json!({"nope": 1}));
+            assert!(
+                matches!(reg.classifiers.build(&cfg), Err(Error::Config { .. })),
+                "{name} accepted an unknown key"
+            );
+        }
+        let cfg = tactile_core::PluginConfig::with_params("knn", serde_json::json!({"k": 0}));
+        assert!(matches!(
+            reg.classifiers.build(&cfg),
+            Err(Error::InvalidParam { .. })
+        ));
+    }
+
+    #[test]
     fn standardized_conforms() {
         let boxed: Box<dyn Classifier> = Box::new(
             crate::naive_bayes::GaussianNbParams::default()
