@@ -11,8 +11,13 @@ pub mod naive_bayes;
 pub mod preprocessing;
 pub mod svm;
 
+pub use decision_tree::{Criterion, DecisionTree, DecisionTreeModel, DecisionTreeParams, Pruning};
 pub use error::{LearnError, Result};
+pub use kde_nb::{Bandwidth, KdeNb, KdeNbModel, KdeNbParams};
+pub use knn::{Distance, Euclidean, Knn, KnnModel, KnnParams, Mahalanobis, Weights};
 pub use mlp::{FittedMlp, Mlp, MlpParams};
+pub use naive_bayes::{GaussianNb, GaussianNbModel, GaussianNbParams};
+pub use preprocessing::{StandardScaler, Standardized, StandardizedModel, maybe_standardized};
 pub use svm::{FittedSvm, Svm, SvmParams};
 
 use tactile_core::Registry;
