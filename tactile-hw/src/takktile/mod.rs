@@ -11,6 +11,12 @@
 //! - [`scanner`]: the arm as a [`Gripper`] with `"tap"` and `"raster_scan"` primitives
 //!   ([`R12Scanner`], [`ScanConfig`] with the coarse and fine presets, [`TapConfig`],
 //!   [`ScanResult`], [`scan_from_recording`], [`simulate_scans`]).
+//! - [`procedure`]: the tap / raster procedure shared by the simulator and the real device
+//!   ([`procedure::ScannerDevice`], [`procedure::ScannerPhysics`],
+//!   [`procedure::ScannerShell`]).
+//! - [`serial`]: the Arduino I2C-bridge line protocol `tactile-takktile-r12` on
+//!   [`crate::transport`], its client ([`serial::R12ScannerSerial`], a [`Gripper`]) and a
+//!   device emulator for tests.
 //!
 //! Everything is deterministic given its seed.
 //!
