@@ -906,6 +906,41 @@ mod tests {
     }
 
     #[test]
+    fn one_pixel_scan_and_assemble_mismatch() {
+        let mut s = scanner(6);
+        s.place(Some(
+            SimObject::placed(ObjectKind::Square, [50.0, 50.0], 0.0).unwrap(),
+        ));
+        let one = ScanConfig {
+            origin_mm: [50.0, 50.0],
+            cols: 1,
+            rows: 1,
+            ..ScanConfig::coarse()
+        };
+        let r = s.scan(&one).unwrap();
+        assert_eq!(r.scan.pixels().dim(), (1, 6));
+        assert!(r.truth_mask()[[0, 0]]);
+        let rec = s
+            .execute(&act("raster_scan", one.to_configuration()))
+            .unwrap();
+        assert_eq!(scan_from_recording(&rec).unwrap().x_mm, vec![50.0]);
+        // Frames that do not fill the grid are a shape error, not a panic.
+        let two = ScanConfig { cols: 2, ..one };
+        assert!(matches!(
+            assemble(&rec.frames, &two, tactile_core::Unit::Raw),
+            Err(Error::ShapeMismatch { .. })
+        ));
+        let mut bad = rec.frames.clone();
+        bad[0].pads[0].values.pop();
+        assert!(matches!(
+            assemble(&bad, &one, tactile_core::Unit::Raw),
+            Err(Error::ShapeMismatch { .. })
+        ));
+        bad[0].pads.clear();
+        assert!(assemble(&bad, &one, tactile_core::Unit::Raw).is_err());
+    }
+
+    #[test]
     fn gripper_metadata() {
         let s = scanner(0);
         assert_eq!(s.name(), DEVICE_NAME);
