@@ -44,7 +44,7 @@ fn samples_before_first_level() -> usize {
     let cfg = StrainGripperConfig::default();
     let mut p = StrainGripperPhysics::new(cfg.clone(), SEED).unwrap();
     p.place(Some(nominal_object("apple").unwrap()));
-    let pal = tactile_hw::strain_gripper::palpate(&mut p, &cfg, 0.0, 500.0, 0.0, &[]).unwrap();
+    let pal = tactile_hw::strain_gripper::palpate(&mut p, &cfg, 0.0, 500.0).unwrap();
     pal.samples - pal.frames.len()
 }
 
@@ -198,4 +198,28 @@ fn silent_at_connect_fails_the_handshake_with_a_timeout() {
     assert!(matches!(g, Err(HwError::Timeout { .. })));
     drop(g);
     emu.join().unwrap().unwrap();
+}
+
+#[test]
+fn streaming_over_a_pty_delivers_frames_as_read_and_stops_early() {
+    let (g, emu) = start(EmulatorFaults::default(), Duration::from_secs(2));
+    let mut g = g.unwrap();
+    let want = reference(vec![0.0]);
+    let mut seen = vec![];
+    let rec = g
+        .execute_streaming(&action(vec![0.0]), &mut |f| {
+            seen.push(f.clone());
+            if seen.len() == 2 {
+                std::ops::ControlFlow::Break(())
+            } else {
+                std::ops::ControlFlow::Continue(())
+            }
+        })
+        .unwrap();
+    assert_eq!(rec.frames.len(), 2);
+    assert_eq!(seen, rec.frames);
+    assert_eq!(rec.frames[..], want.frames[..2]);
+    drop(g);
+    let report = emu.join().unwrap().unwrap();
+    assert_eq!(report.reads, samples_before_first_level() + 2);
 }

@@ -1,6 +1,8 @@
 //! The acquisition procedure of paper 1 (§3.2–3.3), written once over the four device
 //! primitives of [`StrainDevice`] and shared by the simulator and the serial gripper.
 
+use std::ops::ControlFlow;
+
 use tactile_core::{
     Action, Error, Frame, JointSpec, ObjectId, PadReading, PadSpec, Recording, Unit,
 };
@@ -99,28 +101,89 @@ fn check_rotation(rotation_rad: f64) -> Result<()> {
     }
 }
 
-/// One palpation at one rotation (§3.2): open, let the operator turn the object, take
-/// `baseline_reads` no-load readings, close one micro-step at a time until a reading is
-/// at least `contact_threshold_counts` above the largest baseline reading (that reading is
-/// level 1), then close `microsteps_per_level` and read, `levels − 1` times, and open again.
-///
-/// Time runs from `start_time_s` at `speed` micro-steps per second (readings take no time).
+/// What an action has produced so far, carried across the rotations of one action.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Progress {
+    /// Frames recorded so far (the levels of every rotation done).
+    pub frames: Vec<Frame>,
+    /// ADC samples taken so far (baseline, search and levels).
+    pub samples: usize,
+    /// Seconds since the start of the action.
+    pub time_s: f64,
+}
+
+/// One palpation at one rotation (§3.2), from time 0: see [`palpate_into`].
 ///
 /// # Errors
-/// [`HwError::NoContact`] when the search reaches the position from which the remaining
-/// levels would no longer fit in the travel; device and transport errors, with the frames
-/// recorded so far and the sample count attached
-/// ([`HwError::partial_frames`]); `InvalidParam` for a bad speed or rotation.
+/// As [`palpate_into`].
 ///
-/// Complexity: O(contact micro-steps + levels) device calls.
+/// ```
+/// use tactile_hw::strain_gripper::{nominal_object, palpate, StrainGripperConfig, StrainGripperPhysics};
+/// let cfg = StrainGripperConfig::default();
+/// let mut dev = StrainGripperPhysics::new(cfg.clone(), 3).unwrap();
+/// dev.place(Some(nominal_object("soda_can").unwrap()));
+/// let p = palpate(&mut dev, &cfg, 0.0, 200.0).unwrap();
+/// assert_eq!(p.frames.len(), 10);
+/// assert_eq!(p.samples, 8 + p.contact_microsteps as usize + 9); // baseline + search + levels
+/// ```
 pub fn palpate(
     device: &mut dyn StrainDevice,
     config: &StrainGripperConfig,
     rotation_rad: f64,
     speed: f64,
-    start_time_s: f64,
-    prior_frames: &[Frame],
 ) -> Result<Palpation> {
+    let mut progress = Progress::default();
+    let contact = palpate_into(
+        device,
+        config,
+        rotation_rad,
+        speed,
+        &mut progress,
+        &mut |_| ControlFlow::Continue(()),
+    )?
+    .contact_microsteps;
+    Ok(Palpation {
+        frames: progress.frames,
+        samples: progress.samples,
+        contact_microsteps: contact,
+        end_time_s: progress.time_s,
+    })
+}
+
+/// How one rotation of [`palpate_into`] ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RotationOutcome {
+    /// Micro-steps from open at first contact.
+    pub contact_microsteps: u32,
+    /// True when `on_frame` asked to stop.
+    pub stopped: bool,
+}
+
+/// One palpation at one rotation (§3.2), appended to `progress`: open, let the operator
+/// turn the object, take `baseline_reads` no-load readings, close one micro-step at a time
+/// until a reading is at least `contact_threshold_counts` above the largest baseline
+/// reading (that reading is level 1), then close `microsteps_per_level` and read,
+/// `levels − 1` times, and open again. Every recorded frame is handed to `on_frame` as it
+/// is read; [`ControlFlow::Break`] stops the palpation there (the fingers open).
+///
+/// Time runs on from `progress.time_s` at `speed` micro-steps per second (readings take
+/// no time).
+///
+/// # Errors
+/// [`HwError::NoContact`] when the search reaches the position from which the remaining
+/// levels would no longer fit in the travel; device and transport errors with every frame
+/// of the action recorded so far and the action's sample count attached
+/// ([`HwError::partial_frames`]); `InvalidParam` for a bad speed or rotation.
+///
+/// Complexity: O(contact micro-steps + levels) device calls.
+pub fn palpate_into(
+    device: &mut dyn StrainDevice,
+    config: &StrainGripperConfig,
+    rotation_rad: f64,
+    speed: f64,
+    progress: &mut Progress,
+    on_frame: &mut dyn FnMut(&Frame) -> ControlFlow<()>,
+) -> Result<RotationOutcome> {
     check_speed(speed, config)?;
     check_rotation(rotation_rad)?;
     let q = &config.acquisition;
@@ -129,9 +192,6 @@ pub fn palpate(
     let reserve = (q.levels as u32 - 1).saturating_mul(q.microsteps_per_level);
     let search_limit = full.saturating_sub(reserve);
 
-    let mut frames: Vec<Frame> = prior_frames.to_vec();
-    let mut samples = 0usize;
-    let mut t = start_time_s;
     let frame = |counts: u16, pos: u32, t: f64| Frame {
         time_s: t,
         pads: vec![PadReading {
@@ -144,57 +204,63 @@ pub fn palpate(
     };
     macro_rules! dev {
         ($e:expr) => {
-            $e.map_err(|e: HwError| e.with_progress(&frames, samples))?
+            $e.map_err(|e: HwError| e.with_progress(&progress.frames, progress.samples))?
         };
     }
 
     dev!(device.set_speed(speed));
     let moved = dev!(device.open());
-    t += f64::from(moved) / speed;
+    progress.time_s += f64::from(moved) / speed;
     dev!(device.set_rotation(rotation_rad));
     let mut baseline = 0u16;
     for _ in 0..q.baseline_reads {
         let c = dev!(device.read_counts());
-        samples += 1;
+        progress.samples += 1;
         baseline = baseline.max(c);
     }
     let threshold = u32::from(baseline) + u32::from(q.contact_threshold_counts);
     let mut pos = 0u32;
+    let mut stopped;
     loop {
         if pos >= search_limit {
             let _ = device.open();
             return Err(HwError::NoContact {
                 microsteps: pos,
                 travel_mm: f64::from(pos) * travel * 1e3,
-                partial: frames,
+                partial: progress.frames.clone(),
             });
         }
         dev!(device.close(1));
         pos += 1;
-        t += 1.0 / speed;
+        progress.time_s += 1.0 / speed;
         let c = dev!(device.read_counts());
-        samples += 1;
+        progress.samples += 1;
         if u32::from(c) >= threshold {
-            frames.push(frame(c, pos, t));
+            let f = frame(c, pos, progress.time_s);
+            stopped = on_frame(&f).is_break();
+            progress.frames.push(f);
             break;
         }
     }
     let contact = pos;
     for _ in 1..q.levels {
+        if stopped {
+            break;
+        }
         dev!(device.close(q.microsteps_per_level));
         pos += q.microsteps_per_level;
-        t += f64::from(q.microsteps_per_level) / speed;
+        progress.time_s += f64::from(q.microsteps_per_level) / speed;
         let c = dev!(device.read_counts());
-        samples += 1;
-        frames.push(frame(c, pos, t));
+        progress.samples += 1;
+        let f = frame(c, pos, progress.time_s);
+        stopped = on_frame(&f).is_break();
+        progress.frames.push(f);
     }
     let moved = dev!(device.open());
-    t += f64::from(moved) / speed;
-    Ok(Palpation {
-        frames: frames.split_off(prior_frames.len()),
-        samples,
+    progress.time_s += f64::from(moved) / speed;
+    Ok(RotationOutcome {
         contact_microsteps: contact,
-        end_time_s: t,
+        stopped,
     })
 }
 
@@ -227,13 +293,14 @@ impl GripperShell {
         vec![PALPATE.into(), PALPATE_ROTATIONS.into()]
     }
 
-    /// Run an action; on failure the error carries every frame of the action recorded so
-    /// far (all rotations of `palpate_rotations`).
+    /// Run an action, handing every frame to `on_frame`; on failure the error carries every
+    /// frame of the action recorded so far (all rotations of `palpate_rotations`).
     pub fn execute(
         &mut self,
         device: &mut dyn StrainDevice,
         action: &Action,
         object: Option<ObjectId>,
+        on_frame: &mut dyn FnMut(&Frame) -> ControlFlow<()>,
     ) -> Result<Recording> {
         let rotations: &[f64] = match action.primitive.as_str() {
             PALPATE => {
@@ -268,19 +335,26 @@ impl GripperShell {
         for &r in rotations {
             check_rotation(r)?;
         }
-        let mut frames = Vec::with_capacity(rotations.len() * self.config.acquisition.levels);
-        let mut t = 0.0;
+        let mut progress = Progress::default();
         for &r in rotations {
-            let p = palpate(device, &self.config, r, action.speed, t, &frames)?;
-            t = p.end_time_s;
-            frames.extend(p.frames);
+            let outcome = palpate_into(
+                device,
+                &self.config,
+                r,
+                action.speed,
+                &mut progress,
+                on_frame,
+            )?;
+            if outcome.stopped {
+                break;
+            }
         }
         let rec = Recording {
             device: self.name.clone(),
             object,
             action: action.clone(),
             trial: self.trial,
-            frames,
+            frames: progress.frames,
         };
         self.trial += 1;
         Ok(rec)
@@ -292,9 +366,10 @@ impl GripperShell {
         device: &mut dyn StrainDevice,
         action: &Action,
         object: Option<ObjectId>,
+        on_frame: &mut dyn FnMut(&Frame) -> ControlFlow<()>,
     ) -> tactile_core::Result<Recording> {
         self.last_partial.clear();
-        self.execute(device, action, object).map_err(|e| {
+        self.execute(device, action, object, on_frame).map_err(|e| {
             self.last_partial = e.partial_frames().to_vec();
             e.into()
         })

@@ -70,7 +70,10 @@ pub mod serial;
 mod sim;
 pub mod spec;
 
-pub use acquisition::{PALPATE, PALPATE_ROTATIONS, Palpation, StrainDevice, palpate};
+pub use acquisition::{
+    PALPATE, PALPATE_ROTATIONS, Palpation, Progress, RotationOutcome, StrainDevice, palpate,
+    palpate_into,
+};
 pub use objects::{
     ContactLaw, PAPER1_CLASSES, Shape, SimObject, nominal_object, palpation_angles, paper1_catalog,
 };

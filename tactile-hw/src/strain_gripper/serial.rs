@@ -28,6 +28,7 @@
 //! [`StrainGaugeGripperSerial::take_partial`].
 
 use std::io::{Read, Write};
+use std::ops::ControlFlow;
 
 use tactile_core::{Action, Frame, Gripper, JointSpec, PadSpec, Recording};
 
@@ -153,7 +154,10 @@ impl<S: Read + Write + Send> StrainGaugeGripperSerial<S> {
     /// Transport and protocol errors (with progress); `InvalidParam` / `Unsupported` for a
     /// bad action, before anything moves.
     pub fn execute_hw(&mut self, action: &Action) -> Result<Recording> {
-        self.shell.execute(&mut self.client, action, None)
+        self.shell
+            .execute(&mut self.client, action, None, &mut |_| {
+                ControlFlow::Continue(())
+            })
     }
 
     /// The frames recorded by the last [`Gripper::execute`] that failed (empty after a
@@ -197,7 +201,21 @@ impl<S: Read + Write + Send> Gripper for StrainGaugeGripperSerial<S> {
     }
 
     fn execute(&mut self, action: &Action) -> tactile_core::Result<Recording> {
-        self.shell.execute_core(&mut self.client, action, None)
+        self.shell
+            .execute_core(&mut self.client, action, None, &mut |_| {
+                ControlFlow::Continue(())
+            })
+    }
+
+    /// Streams each level as the device delivers it; a `Break` stops the palpation there
+    /// (the fingers open, later rotations are not palpated).
+    fn execute_streaming(
+        &mut self,
+        action: &Action,
+        on_frame: &mut dyn FnMut(&Frame) -> ControlFlow<()>,
+    ) -> tactile_core::Result<Recording> {
+        self.shell
+            .execute_core(&mut self.client, action, None, on_frame)
     }
 }
 
@@ -236,11 +254,12 @@ impl StrainGripperEmulator {
         Self { physics, faults }
     }
 
-    /// Serve the protocol on `stream` until the host disconnects (or a hang-up fault fires,
-    /// which drops the stream). Read timeouts of the stream are waited through.
+    /// Serve the protocol on `stream` until the host disconnects or a reply cannot be
+    /// delivered (or a hang-up fault fires, which drops the stream). Read timeouts of the
+    /// stream are waited through.
     ///
     /// # Errors
-    /// Transport errors other than a disconnect or a timeout.
+    /// Receive errors other than a disconnect or a timeout.
     pub fn serve<S: Read + Write>(mut self, stream: S) -> Result<EmulatorReport> {
         let mut t = LineTransport::new(
             stream,
@@ -313,14 +332,14 @@ impl StrainGripperEmulator {
             };
             // Error messages may hold line breaks; keep the reply one line.
             let reply = reply.replace(['\n', '\r'], " ");
-            if let Err(e) = t.send_line(&reply) {
-                return match e {
-                    HwError::Disconnected { .. } => Ok(EmulatorReport {
-                        reads,
-                        lines: t.lines_received(),
-                    }),
-                    other => Err(other),
-                };
+            // A reply that cannot be delivered means the host went away (on a pty, a
+            // `tcdrain` racing with the master's close fails as "flush failed"): end the
+            // session like a disconnect.
+            if t.send_line(&reply).is_err() {
+                return Ok(EmulatorReport {
+                    reads,
+                    lines: t.lines_received(),
+                });
             }
         }
     }

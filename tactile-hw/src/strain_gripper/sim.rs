@@ -1,10 +1,12 @@
 //! The simulated gripper: the physics of [`super::physics`] behind [`StrainDevice`], and
 //! the core [`Gripper`] on top.
 
+use std::ops::ControlFlow;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
-use tactile_core::{Action, Error, Gripper, JointSpec, PadSpec, Recording};
+use tactile_core::{Action, Error, Frame, Gripper, JointSpec, PadSpec, Recording};
 
 use super::acquisition::{GripperShell, PALPATE, StrainDevice};
 use super::objects::{SimObject, palpation_angles};
@@ -275,7 +277,10 @@ impl StrainGaugeGripperSim {
     /// As [`super::acquisition::palpate`]; `Unsupported` for an unknown primitive.
     pub fn execute_hw(&mut self, action: &Action) -> Result<Recording> {
         let object = self.physics.object().map(|o| o.id.clone());
-        self.shell.execute(&mut self.physics, action, object)
+        self.shell
+            .execute(&mut self.physics, action, object, &mut |_| {
+                ControlFlow::Continue(())
+            })
     }
 }
 
@@ -298,7 +303,22 @@ impl Gripper for StrainGaugeGripperSim {
 
     fn execute(&mut self, action: &Action) -> tactile_core::Result<Recording> {
         let object = self.physics.object().map(|o| o.id.clone());
-        self.shell.execute_core(&mut self.physics, action, object)
+        self.shell
+            .execute_core(&mut self.physics, action, object, &mut |_| {
+                ControlFlow::Continue(())
+            })
+    }
+
+    /// Streams the frames as the simulated palpation reads them; a `Break` stops the
+    /// palpation physically (the fingers open, later rotations are not palpated).
+    fn execute_streaming(
+        &mut self,
+        action: &Action,
+        on_frame: &mut dyn FnMut(&Frame) -> ControlFlow<()>,
+    ) -> tactile_core::Result<Recording> {
+        let object = self.physics.object().map(|o| o.id.clone());
+        self.shell
+            .execute_core(&mut self.physics, action, object, on_frame)
     }
 }
 
@@ -425,5 +445,61 @@ mod tests {
         assert_eq!(rec.frames[39].joint_positions[1], 1.5);
         assert!(rec.frames[10].time_s > rec.frames[9].time_s);
         assert_eq!(rec.object.as_ref().unwrap().class, "apple");
+    }
+
+    #[test]
+    fn streaming_can_stop_after_the_fewest_touches() {
+        let mut sim = StrainGaugeGripperSim::new(StrainGripperConfig::default(), 6).unwrap();
+        sim.place(&nominal_object("apple").unwrap());
+        let mut seen = 0;
+        let rec = sim
+            .execute_streaming(
+                &Action {
+                    primitive: "palpate_rotations".into(),
+                    configuration: vec![0.0, 1.0],
+                    speed: 200.0,
+                },
+                &mut |_| {
+                    seen += 1;
+                    if seen == 3 {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                },
+            )
+            .unwrap();
+        assert_eq!(seen, 3);
+        assert_eq!(rec.frames.len(), 3);
+        // The fingers were opened after the stop.
+        assert_eq!(sim.physics().position_microsteps(), 0);
+    }
+
+    #[test]
+    fn hysteresis_reads_high_after_the_rotor_slips_back() {
+        let mut with = StrainGripperConfig::default();
+        with.amplifier.noise_density_v_per_sqrt_hz = 0.0;
+        with.placement.squeeze_jitter_std_m = 0.0;
+        // Low gain, so the amplifier does not clip at the pull-out force.
+        with.amplifier.gain_resistor_ohm = 300.0;
+        let mut without = with.clone();
+        without.gauge.hysteresis_fraction = 0.0;
+        let phone = nominal_object("smartphone").unwrap();
+        let mut a = StrainGripperPhysics::new(with, 1).unwrap();
+        let mut b = StrainGripperPhysics::new(without, 1).unwrap();
+        for p in [&mut a, &mut b] {
+            p.place(Some(phone.clone()));
+            p.set_rotation(0.0).unwrap();
+        }
+        // Close until the motor has pulled out at least once.
+        while a.slipped_microsteps() == 0 {
+            a.close(1).unwrap();
+            b.close(1).unwrap();
+        }
+        assert_eq!(a.slipped_microsteps(), b.slipped_microsteps());
+        let (va, vb) = (a.noiseless_output_v(), b.noiseless_output_v());
+        assert!(va > vb, "with hysteresis {va}, without {vb}");
+        // A few % of the peak, not more.
+        assert!(va - vb < 0.1 * va);
     }
 }

@@ -198,7 +198,8 @@ impl<S: Read + Write> LineTransport<S> {
     /// # Errors
     /// `InvalidParam` (in [`HwError::Core`]) for a line with a line break or non-ASCII
     /// byte; [`HwError::Disconnected`], [`HwError::Timeout`] or [`HwError::Transport`] from
-    /// the stream.
+    /// the stream. A flush failing with [`ErrorKind::Other`] is a disconnect (that is how
+    /// a serial port's drain reports a vanished peer).
     pub fn send_line(&mut self, line: &str) -> Result<()> {
         if !line.is_ascii() || line.contains(['\n', '\r']) {
             return Err(tactile_core::Error::param(
@@ -214,8 +215,17 @@ impl<S: Read + Write> LineTransport<S> {
         let what = format!("the device to accept {line:?}");
         self.stream
             .write_all(&bytes)
-            .and_then(|()| self.stream.flush())
-            .map_err(|e| self.io_error(e, &what))
+            .map_err(|e| self.io_error(e, &what))?;
+        self.stream.flush().map_err(|e| match e.kind() {
+            // serialport's flush is `tcdrain`, which reports every failure (EIO once the
+            // other end is gone: unplugged USB, closed pty) as a bare "flush failed".
+            ErrorKind::Other => HwError::Disconnected {
+                port: self.port.clone(),
+                after_samples: 0,
+                partial: vec![],
+            },
+            _ => self.io_error(e, &what),
+        })
     }
 
     /// Receive the next line (without its ending), waiting at most the timeout.
@@ -508,5 +518,44 @@ mod tests {
             bad.handshake("dev", 1),
             Err(HwError::Handshake { .. })
         ));
+    }
+
+    #[test]
+    fn failed_drain_is_a_disconnect_and_failed_write_a_transport_error() {
+        struct Broken(ErrorKind, bool);
+        impl Read for Broken {
+            fn read(&mut self, _: &mut [u8]) -> std::io::Result<usize> {
+                Ok(0)
+            }
+        }
+        impl Write for Broken {
+            fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+                if self.1 {
+                    Err(std::io::Error::new(self.0, "write failed"))
+                } else {
+                    Ok(b.len())
+                }
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Err(std::io::Error::new(self.0, "flush failed"))
+            }
+        }
+        let mut t = LineTransport::new(Broken(ErrorKind::Other, false), "b", LineConfig::default());
+        assert!(matches!(
+            t.send_line("READ"),
+            Err(HwError::Disconnected { .. })
+        ));
+        let mut t = LineTransport::new(
+            Broken(ErrorKind::PermissionDenied, true),
+            "b",
+            LineConfig::default(),
+        );
+        match t.send_line("READ") {
+            Err(HwError::Transport { port, reason, .. }) => {
+                assert_eq!(port, "b");
+                assert!(reason.contains("write failed"));
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }
