@@ -290,6 +290,26 @@ impl SimObject {
         inside
     }
 
+    /// The x positions where the horizontal line at `y_mm` crosses the outline, sorted
+    /// (into `out`, cleared first). A point `(x, y_mm)` is inside exactly when an odd
+    /// number of crossings lie strictly to its right — the same arithmetic as
+    /// [`SimObject::contains`], so both agree bit for bit. Used to classify a whole row of
+    /// points in O(vertices + points).
+    pub fn row_crossings(&self, y_mm: f64, out: &mut Vec<f64>) {
+        out.clear();
+        let v = &self.vertices_mm;
+        let mut j = v.len() - 1;
+        for i in 0..v.len() {
+            let (xi, yi) = (v[i][0], v[i][1]);
+            let (xj, yj) = (v[j][0], v[j][1]);
+            if (yi > y_mm) != (yj > y_mm) {
+                out.push((xj - xi) * (y_mm - yi) / (yj - yi) + xi);
+            }
+            j = i;
+        }
+        out.sort_unstable_by(f64::total_cmp);
+    }
+
     /// Distance from `(x_mm, y_mm)` to the outline (0 inside), mm.
     pub fn distance_mm(&self, x_mm: f64, y_mm: f64) -> f64 {
         if self.contains(x_mm, y_mm) {
@@ -385,6 +405,21 @@ mod tests {
         let t = ObjectKind::RightTriangle.outline_mm();
         let cx: f64 = t.iter().map(|v| v[0]).sum::<f64>() / 3.0;
         assert!(cx.abs() < 1e-12);
+    }
+
+    #[test]
+    fn row_crossings_agree_with_contains() {
+        let o = SimObject::placed(ObjectKind::Pentagon, [10.0, 20.0], 0.7).unwrap();
+        let mut xs = Vec::new();
+        for j in 0..80 {
+            let y = 0.0 + j as f64 * 0.5;
+            o.row_crossings(y, &mut xs);
+            for i in 0..80 {
+                let x = -10.0 + i as f64 * 0.5 + 0.123;
+                let right = xs.iter().filter(|&&c| x < c).count();
+                assert_eq!(right % 2 == 1, o.contains(x, y), "({x}, {y})");
+            }
+        }
     }
 
     #[test]

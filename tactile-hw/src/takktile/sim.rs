@@ -35,6 +35,7 @@ pub const DEFAULT_CELL_MM: f64 = 0.5;
 pub struct ContactModel {
     offsets_mm: Vec<[f64; 2]>,
     weights: Vec<[f64; N_TAXELS]>,
+    nx: usize,
     half_pad_mm: [f64; 2],
     stiffness_kpa_per_mm: f64,
 }
@@ -82,6 +83,7 @@ impl ContactModel {
         Ok(Self {
             offsets_mm,
             weights,
+            nx,
             half_pad_mm: [spec.pad_x_mm / 2.0, spec.pad_y_mm / 2.0],
             stiffness_kpa_per_mm: spec.rubber_modulus_kpa / spec.rubber_thickness_mm,
         })
@@ -102,8 +104,8 @@ impl ContactModel {
     /// assert!(edge[0] > edge[1] && edge[1] > edge[2]);
     /// ```
     ///
-    /// Complexity: O(cells × object vertices) when the footprint overlaps the object's
-    /// bounding box, O(1) otherwise.
+    /// Complexity: O(cell rows × object vertices + cells) when the footprint overlaps the
+    /// object's bounding box, O(1) otherwise.
     pub fn coverage(&self, object: Option<&SimObject>, x_mm: f64, y_mm: f64) -> [f64; N_TAXELS] {
         let mut c = [0.0; N_TAXELS];
         let Some(obj) = object else { return c };
@@ -112,10 +114,28 @@ impl ContactModel {
         if x_mm + hx < x0 || x_mm - hx > x1 || y_mm + hy < y0 || y_mm - hy > y1 {
             return c;
         }
-        for (o, w) in self.offsets_mm.iter().zip(&self.weights) {
-            if obj.contains(x_mm + o[0], y_mm + o[1]) {
-                for t in 0..N_TAXELS {
-                    c[t] += w[t];
+        // Row by row: the outline's crossings of the row, then a sweep over its cells
+        // (cells are row-major with x increasing), O(rows x vertices + cells).
+        let mut xs = Vec::new();
+        for (offs, ws) in self
+            .offsets_mm
+            .chunks(self.nx)
+            .zip(self.weights.chunks(self.nx))
+        {
+            obj.row_crossings(y_mm + offs[0][1], &mut xs);
+            if xs.is_empty() {
+                continue;
+            }
+            let mut k = 0; // crossings at or left of the current cell
+            for (o, w) in offs.iter().zip(ws) {
+                let x = x_mm + o[0];
+                while k < xs.len() && xs[k] <= x {
+                    k += 1;
+                }
+                if (xs.len() - k) % 2 == 1 {
+                    for t in 0..N_TAXELS {
+                        c[t] += w[t];
+                    }
                 }
             }
         }
@@ -189,6 +209,23 @@ mod tests {
         let p = m.pressure_kpa(&c, 0.2);
         assert!((p[1] / c[1] - 30.583_333).abs() < 1e-4);
         assert_eq!(m.pressure_kpa(&c, -1.0), [0.0; 6]);
+    }
+
+    #[test]
+    fn row_sweep_equals_point_tests() {
+        let m = model();
+        let c = SimObject::placed(ObjectKind::Circle, [40.0, 40.0], 0.2).unwrap();
+        for (x, y) in [(40.0, 40.0), (68.0, 45.0), (25.0, 14.0), (47.3, 70.1)] {
+            let mut direct = [0.0; 6];
+            for (o, w) in m.offsets_mm.iter().zip(&m.weights) {
+                if c.contains(x + o[0], y + o[1]) {
+                    for t in 0..6 {
+                        direct[t] += w[t];
+                    }
+                }
+            }
+            assert_eq!(m.coverage(Some(&c), x, y), direct);
+        }
     }
 
     #[test]
