@@ -214,26 +214,8 @@ pub fn touch_angle_rad(config: &StrainGripperConfig, geometry: &ContactGeometry)
         / config.transmission.pinion_radius_m
 }
 
-/// Solve the quasi-static chain motor → pinion/racks → fingers (cantilevers) → foam pads →
-/// object at the actual rotor angle `motor_angle_rad` (commanded angle minus slipped
-/// cycles), radians from fully open.
-///
-/// Every element's deflection is closed form in the pad stress σ (foam strain, contact
-/// area, `F = σ A`, finger `F / k`, object `d(F)`, rotor lag `asin(2 r F / T_hold) / Z`),
-/// and the commanded angle they add up to is increasing in σ, so σ is found by bisection
-/// (64 halvings) below the stress at which the load torque reaches the holding torque.
-///
-/// Complexity: O(64) evaluations of the closed forms.
-pub fn solve_equilibrium(
-    config: &StrainGripperConfig,
-    geometry: &ContactGeometry,
-    motor_angle_rad: f64,
-) -> Solution {
-    let beyond = motor_angle_rad - touch_angle_rad(config, geometry);
-    if beyond <= 0.0 {
-        return Solution::Free;
-    }
-    let chain = Chain {
+fn chain<'a>(config: &'a StrainGripperConfig, geometry: &'a ContactGeometry) -> Chain<'a> {
+    Chain {
         c: config,
         g: geometry,
         compliance_m_per_n: geometry
@@ -241,30 +223,74 @@ pub fn solve_equilibrium(
             .iter()
             .map(|&l| 1.0 / cantilever_stiffness_n_per_m(&config.finger, l))
             .sum(),
-    };
-    // Stress at which 2 r F reaches the holding torque.
+    }
+}
+
+/// Pad stress at which the load torque `2 r F` reaches the motor's holding torque, pascals
+/// (bisection on the increasing `F(σ) = σ A(δ(σ))`). Depends only on the placement, so
+/// callers that solve many positions compute it once.
+pub fn pull_out_stress_pa(config: &StrainGripperConfig, geometry: &ContactGeometry) -> f64 {
+    let chain = chain(config, geometry);
     let f_lim = config.motor.holding_torque_nm / (2.0 * config.transmission.pinion_radius_m);
     let mut hi = 1e3;
     while chain.force(hi).0 < f_lim && hi < 1e12 {
         hi *= 2.0;
     }
     let mut lo = 0.0;
-    let mut top = hi;
-    for _ in 0..64 {
-        let mid = 0.5 * (lo + top);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
         if chain.force(mid).0 < f_lim {
             lo = mid;
         } else {
-            top = mid;
+            hi = mid;
         }
     }
-    let sigma_lim = lo;
-    let (angle_lim, eq_lim) = chain.motor_angle_beyond_touch(sigma_lim);
+    lo
+}
+
+/// Solve the quasi-static chain motor → pinion/racks → fingers (cantilevers) → foam pads →
+/// object at the actual rotor angle `motor_angle_rad` (commanded angle minus slipped
+/// cycles), radians from fully open.
+///
+/// Every element's deflection is closed form in the pad stress σ (foam strain, contact
+/// area, `F = σ A`, finger `F / k`, object `d(F)`, rotor lag `asin(2 r F / T_hold) / Z`),
+/// and the commanded angle they add up to is increasing in σ, so σ is found by bisection
+/// (52 halvings) below the stress at which the load torque reaches the holding torque
+/// ([`pull_out_stress_pa`]).
+///
+/// Complexity: O(110) evaluations of the closed forms; O(52) with
+/// [`solve_equilibrium_with_limit`].
+pub fn solve_equilibrium(
+    config: &StrainGripperConfig,
+    geometry: &ContactGeometry,
+    motor_angle_rad: f64,
+) -> Solution {
+    if motor_angle_rad <= touch_angle_rad(config, geometry) {
+        return Solution::Free;
+    }
+    let limit = pull_out_stress_pa(config, geometry);
+    solve_equilibrium_with_limit(config, geometry, motor_angle_rad, limit)
+}
+
+/// [`solve_equilibrium`] with the pull-out stress already computed by
+/// [`pull_out_stress_pa`] for this `geometry`.
+pub fn solve_equilibrium_with_limit(
+    config: &StrainGripperConfig,
+    geometry: &ContactGeometry,
+    motor_angle_rad: f64,
+    pull_out_stress_pa: f64,
+) -> Solution {
+    let beyond = motor_angle_rad - touch_angle_rad(config, geometry);
+    if beyond.is_nan() || beyond <= 0.0 {
+        return Solution::Free;
+    }
+    let chain = chain(config, geometry);
+    let (angle_lim, eq_lim) = chain.motor_angle_beyond_touch(pull_out_stress_pa);
     if beyond > angle_lim {
         return Solution::PullOut(eq_lim);
     }
-    let (mut lo, mut hi) = (0.0, sigma_lim);
-    for _ in 0..64 {
+    let (mut lo, mut hi) = (0.0, pull_out_stress_pa);
+    for _ in 0..52 {
         let mid = 0.5 * (lo + hi);
         if chain.motor_angle_beyond_touch(mid).0 < beyond {
             lo = mid;

@@ -295,11 +295,11 @@ impl StrainGripperEmulator {
                     _ => format!("ERR bad speed {a}"),
                 },
                 ("ROT", Some(a)) => match a.parse::<f64>() {
-                    Ok(v) => match self.physics.set_rotation(v) {
+                    Ok(v) if v.is_finite() => match self.physics.set_rotation(v) {
                         Ok(()) => "OK".into(),
                         Err(e) => format!("ERR {e}"),
                     },
-                    Err(_) => format!("ERR bad rotation {a}"),
+                    _ => format!("ERR bad rotation {a}"),
                 },
                 ("OPEN", None) => match self.physics.open() {
                     Ok(m) => format!("OK {m}"),

@@ -12,7 +12,7 @@ use super::acquisition::{GripperShell, PALPATE, StrainDevice};
 use super::objects::{SimObject, palpation_angles};
 use super::physics::{
     ContactGeometry, Equilibrium, Solution, adc_counts, amplifier_output_v, bridge_output_v,
-    cantilever_strain_per_newton, solve_equilibrium,
+    cantilever_strain_per_newton, pull_out_stress_pa, solve_equilibrium_with_limit,
 };
 use super::spec::StrainGripperConfig;
 use crate::{HwError, Result};
@@ -21,6 +21,11 @@ use crate::{HwError, Result};
 #[derive(Debug, Clone, PartialEq)]
 struct Placement {
     geometry: ContactGeometry,
+    pull_out_stress_pa: f64,
+}
+
+fn solve(config: &StrainGripperConfig, p: &Placement, angle_rad: f64) -> Solution {
+    solve_equilibrium_with_limit(config, &p.geometry, angle_rad, p.pull_out_stress_pa)
 }
 
 /// The simulated hardware: motor position (commanded and slipped), object placement,
@@ -102,7 +107,7 @@ impl StrainGripperPhysics {
     /// The noise-free equilibrium at the current motor position (None before placement).
     pub fn equilibrium(&self) -> Option<Equilibrium> {
         let p = self.placement.as_ref()?;
-        match solve_equilibrium(&self.config, &p.geometry, self.actual_angle_rad()) {
+        match solve(&self.config, p, self.actual_angle_rad()) {
             Solution::Free => None,
             Solution::Loaded(e) | Solution::PullOut(e) => Some(e),
         }
@@ -115,11 +120,7 @@ impl StrainGripperPhysics {
 
     fn output_v(&self, jitter_rad: f64, noise_v: f64) -> f64 {
         let strain = match &self.placement {
-            Some(p) => match solve_equilibrium(
-                &self.config,
-                &p.geometry,
-                self.actual_angle_rad() + jitter_rad,
-            ) {
+            Some(p) => match solve(&self.config, p, self.actual_angle_rad() + jitter_rad) {
                 Solution::Free => [0.0; 2],
                 Solution::Loaded(e) | Solution::PullOut(e) => self.strains(&e, &p.geometry),
             },
@@ -143,10 +144,14 @@ impl StrainGripperPhysics {
         let Some(p) = &self.placement else { return };
         let cycle = 4 * self.config.motor.microsteps_per_full_step;
         loop {
-            match solve_equilibrium(&self.config, &p.geometry, self.actual_angle_rad()) {
+            match solve(&self.config, p, self.actual_angle_rad()) {
                 Solution::PullOut(_) => {
-                    // The rotor falls back one electrical cycle (4 full steps).
+                    // The rotor falls back one electrical cycle (4 full steps), but not
+                    // behind the open position (an object wider than the opening).
                     let room = self.position_microsteps - self.slipped_microsteps;
+                    if room == 0 {
+                        break;
+                    }
                     self.slipped_microsteps += cycle.min(room);
                 }
                 Solution::Loaded(e) => {
@@ -174,6 +179,9 @@ impl StrainDevice for StrainGripperPhysics {
     }
 
     fn set_rotation(&mut self, rotation_rad: f64) -> Result<()> {
+        if !rotation_rad.is_finite() {
+            return Err(Error::param("rotation_rad", rotation_rad, "must be finite").into());
+        }
         let Some(object) = &self.object else {
             return Err(Error::Device {
                 device: "strain-gauge-gripper-sim".into(),
@@ -188,8 +196,10 @@ impl StrainDevice for StrainGripperPhysics {
             (self.config.finger.length_m + p.contact_height_std_m * z)
                 .max(self.config.finger.gauge_position_m + 1e-3)
         };
+        let geometry = ContactGeometry::new(object, angle, [arm(z[1]), arm(z[2])]);
         self.placement = Some(Placement {
-            geometry: ContactGeometry::new(object, angle, [arm(z[1]), arm(z[2])]),
+            pull_out_stress_pa: pull_out_stress_pa(&self.config, &geometry),
+            geometry,
         });
         Ok(())
     }
@@ -501,5 +511,17 @@ mod tests {
         assert!(va > vb, "with hysteresis {va}, without {vb}");
         // A few % of the peak, not more.
         assert!(va - vb < 0.1 * va);
+    }
+
+    #[test]
+    fn object_wider_than_the_opening_does_not_hang() {
+        let mut p = StrainGripperPhysics::new(StrainGripperConfig::default(), 0).unwrap();
+        let mut huge = nominal_object("smartphone").unwrap();
+        huge.shape = super::super::objects::Shape::Circle { radius_m: 0.08 };
+        p.place(Some(huge));
+        assert!(p.set_rotation(f64::NAN).is_err());
+        p.set_rotation(0.0).unwrap();
+        p.close(3).unwrap();
+        assert!(p.read_counts().unwrap() > 0);
     }
 }
