@@ -15,10 +15,10 @@
 use std::time::Instant;
 
 use ndarray::{Array2, ArrayView2};
-use tactile_core::{Classifier, FittedClassifier, Labels, ScoreKind, TabularDataset};
+use tactile_core::{Classifier, FittedClassifier, Labels, Regressor, ScoreKind, TabularDataset};
 
-use crate::metrics::{ConfusionMatrix, accuracy, mean_std, one_vs_rest_auc};
-use crate::report::{ClassifierResult, PerClass, Timings};
+use crate::metrics::{ConfusionMatrix, accuracy, mae, mean_std, one_vs_rest_auc, rmse};
+use crate::report::{ClassifierResult, PerClass, RegressorResult, Timings};
 use crate::split::{Fold, fold_ids};
 use crate::{EvalError, Result};
 
@@ -281,6 +281,134 @@ pub fn summarize(outcome: &CvOutcome, labels: &Labels) -> Result<ClassifierResul
         confusion_row_percent: cm.row_percent(),
         confusion_counts: cm.counts,
         per_class,
+        timings: Timings {
+            fit_s: outcome.fit_seconds,
+            predict_s: outcome.predict_seconds,
+            wall_s: outcome.wall_seconds,
+        },
+    })
+}
+
+/// Pooled out-of-fold predictions of one regressor (paper 3's stiffness / elasticity
+/// regression).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegressionOutcome {
+    /// Regressor name.
+    pub regressor: String,
+    /// Out-of-fold prediction of every sample.
+    pub predictions: Vec<f64>,
+    /// The test fold each sample was predicted in.
+    pub fold_of_sample: Vec<usize>,
+    /// Mean absolute error of each test fold.
+    pub fold_mae: Vec<f64>,
+    /// Fitting time summed over folds, seconds.
+    pub fit_seconds: f64,
+    /// Predicting time summed over folds, seconds.
+    pub predict_seconds: f64,
+    /// Wall time of the whole run, seconds.
+    pub wall_seconds: f64,
+}
+
+/// Cross-validate a [`Regressor`] on the continuous targets of `data`
+/// ([`Labels::targets`]) over `folds`, which must partition the samples.
+///
+/// # Errors
+/// [`EvalError::Core`] when the dataset is invalid or has no targets
+/// ([`tactile_core::Error::Empty`]); [`EvalError::Split`] for invalid or non-partition
+/// folds; [`EvalError::Fold`] when the regressor fails on a fold or returns the wrong
+/// number of predictions.
+pub fn cross_validate_regressor(
+    reg: &dyn Regressor,
+    data: &TabularDataset,
+    folds: &[Fold],
+) -> Result<RegressionOutcome> {
+    let start = Instant::now();
+    data.validate()?;
+    let n = data.n_samples();
+    let targets = data.labels.targets.as_ref().ok_or_else(|| {
+        EvalError::Core(tactile_core::Error::Empty {
+            what: "regression targets (labels.targets is missing)".into(),
+        })
+    })?;
+    if folds.is_empty() {
+        return Err(EvalError::Split {
+            reason: "no folds given".into(),
+        });
+    }
+    for f in folds {
+        f.validate(n)?;
+    }
+    let ids = fold_ids(folds, n)?;
+    let err = |fold: usize, source: tactile_core::Error| EvalError::Fold {
+        classifier: reg.name().to_string(),
+        fold,
+        source,
+    };
+    let mut predictions = vec![0.0; n];
+    let mut fold_mae = Vec::with_capacity(folds.len());
+    let (mut fit_s, mut pred_s) = (0.0, 0.0);
+    for (j, fold) in folds.iter().enumerate() {
+        let x_train = data.x.select(ndarray::Axis(0), &fold.train);
+        let y_train: Vec<f64> = fold.train.iter().map(|&i| targets[i]).collect();
+        let x_test = data.x.select(ndarray::Axis(0), &fold.test);
+        let t0 = Instant::now();
+        let model = reg.fit(x_train.view(), &y_train).map_err(|e| err(j, e))?;
+        fit_s += t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let p = model.predict(x_test.view()).map_err(|e| err(j, e))?;
+        pred_s += t1.elapsed().as_secs_f64();
+        if p.len() != fold.test.len() {
+            return Err(err(
+                j,
+                tactile_core::Error::shape(
+                    "predictions of the fitted regressor (contract violation)",
+                    fold.test.len(),
+                    p.len(),
+                ),
+            ));
+        }
+        let y_test: Vec<f64> = fold.test.iter().map(|&i| targets[i]).collect();
+        fold_mae.push(mae(&y_test, &p).map_err(|e| match e {
+            EvalError::Core(c) => err(j, c),
+            other => other,
+        })?);
+        for (row, &i) in fold.test.iter().enumerate() {
+            predictions[i] = p[row];
+        }
+    }
+    Ok(RegressionOutcome {
+        regressor: reg.name().to_string(),
+        predictions,
+        fold_of_sample: ids,
+        fold_mae,
+        fit_seconds: fit_s,
+        predict_seconds: pred_s,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The `results.json` record of a regression outcome: pooled MAE and RMSE, fold MAE mean
+/// ± population std, timings.
+///
+/// # Errors
+/// [`EvalError::Core`] when `targets` and the predictions differ in length, are empty or
+/// hold a non-finite value.
+pub fn summarize_regression(
+    outcome: &RegressionOutcome,
+    targets: &[f64],
+) -> Result<RegressorResult> {
+    let (m, s) = if outcome.fold_mae.is_empty() {
+        (mae(targets, &outcome.predictions)?, 0.0)
+    } else {
+        mean_std(&outcome.fold_mae)
+    };
+    Ok(RegressorResult {
+        name: outcome.regressor.clone(),
+        mae: mae(targets, &outcome.predictions)?,
+        rmse: rmse(targets, &outcome.predictions)?,
+        fold_mae: outcome.fold_mae.clone(),
+        fold_mae_mean: m,
+        fold_mae_std: s,
         timings: Timings {
             fit_s: outcome.fit_seconds,
             predict_s: outcome.predict_seconds,
@@ -602,6 +730,76 @@ mod tests {
         assert_eq!(outs.len(), 2);
         assert_eq!(outs[1].fold_of_sample, vec![1, 1, 1]);
         assert_eq!(outs[1].predictions.len(), 3);
+    }
+
+    /// Predicts the training mean.
+    #[derive(Debug)]
+    struct MeanRegressor;
+
+    #[derive(Debug, Serialize, Deserialize)]
+    struct MeanModel {
+        mean: f64,
+        d: usize,
+    }
+
+    impl Regressor for MeanRegressor {
+        fn name(&self) -> &str {
+            "mean"
+        }
+        fn fit(
+            &self,
+            x: ArrayView2<'_, f64>,
+            y: &[f64],
+        ) -> tactile_core::Result<Box<dyn tactile_core::FittedRegressor>> {
+            if y.is_empty() {
+                return Err(tactile_core::Error::Empty {
+                    what: "targets".into(),
+                });
+            }
+            Ok(Box::new(MeanModel {
+                mean: y.iter().sum::<f64>() / y.len() as f64,
+                d: x.ncols(),
+            }))
+        }
+    }
+
+    #[typetag::serde(name = "test_mean_regressor_cv")]
+    impl tactile_core::FittedRegressor for MeanModel {
+        fn name(&self) -> &str {
+            "mean"
+        }
+        fn n_features(&self) -> usize {
+            self.d
+        }
+        fn predict(&self, x: ArrayView2<'_, f64>) -> tactile_core::Result<Vec<f64>> {
+            tactile_core::check_predict_input(x, self.d)?;
+            Ok(vec![self.mean; x.nrows()])
+        }
+    }
+
+    #[test]
+    fn regression_cv_pools_out_of_fold_means() {
+        let mut d = data();
+        assert!(cross_validate_regressor(&MeanRegressor, &d, &[]).is_err());
+        let folds = vec![
+            Fold::from_test(vec![0, 1, 2, 3], 9),
+            Fold::from_test(vec![4, 5, 6, 7, 8], 9),
+        ];
+        let e = cross_validate_regressor(&MeanRegressor, &d, &folds).unwrap_err();
+        assert!(e.to_string().contains("targets"), "{e}");
+        let t: Vec<f64> = (0..9).map(|i| i as f64).collect();
+        d.labels.targets = Some(t.clone());
+        let out = cross_validate_regressor(&MeanRegressor, &d, &folds).unwrap();
+        // fold 0 predicts mean(4..=8) = 6, fold 1 predicts mean(0..=3) = 1.5
+        assert_eq!(out.predictions[0], 6.0);
+        assert_eq!(out.predictions[8], 1.5);
+        let want_mae = ((6.0 + 5.0 + 4.0 + 3.0) + (2.5 + 3.5 + 4.5 + 5.5 + 6.5)) / 9.0;
+        let r = summarize_regression(&out, &t).unwrap();
+        assert!((r.mae - want_mae).abs() < 1e-12);
+        assert_eq!(r.fold_mae, vec![4.5, 4.5]);
+        assert_eq!(r.fold_mae_std, 0.0);
+        assert!(r.rmse >= r.mae);
+        assert!(summarize_regression(&out, &t[..3]).is_err());
     }
 
     #[test]

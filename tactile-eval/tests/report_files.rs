@@ -153,6 +153,10 @@ fn results_json_round_trips_and_refuses_to_overwrite() {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert_eq!(v["protocol"]["splitter"]["kind"], "grouped_stratified");
+    assert!(
+        v.get("regressors").is_none(),
+        "empty regressors are omitted"
+    );
     assert_eq!(v["classifiers"][0]["score_kind"], "decision");
     assert!(v["classifiers"][0]["per_class"][0]["auc"].is_number());
     // no overwrite without force; the old file is untouched
@@ -165,6 +169,26 @@ fn results_json_round_trips_and_refuses_to_overwrite() {
     assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
     write_json(&path, &other, true).unwrap();
     assert_eq!(read_json(&path).unwrap().experiment, "other");
+}
+
+#[test]
+fn regression_results_round_trip_and_render() {
+    let (_, mut res, _) = experiment();
+    res.regressors.push(RegressorResult {
+        name: "ridge".into(),
+        mae: 0.1234,
+        rmse: 0.2345,
+        fold_mae: vec![0.1, 0.15],
+        fold_mae_mean: 0.125,
+        fold_mae_std: 0.025,
+        timings: Timings::default(),
+    });
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("r.json");
+    write_json(&p, &res, false).unwrap();
+    assert_eq!(read_json(&p).unwrap(), res);
+    let md = markdown_report(&res, None, &PlotLinks::default());
+    assert!(md.contains("## Regression") && md.contains("| ridge | 0.1234 | 0.2345 |"));
 }
 
 #[test]

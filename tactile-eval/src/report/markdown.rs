@@ -288,6 +288,30 @@ pub fn markdown_report(
         }
     }
     let _ = writeln!(out);
+    if !results.regressors.is_empty() {
+        let _ = writeln!(out, "## Regression\n");
+        let _ = writeln!(
+            out,
+            "| regressor | MAE | RMSE | fold MAE mean ± std | fit s | predict s | wall s |"
+        );
+        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
+        for r in &results.regressors {
+            let t = &r.timings;
+            let _ = writeln!(
+                out,
+                "| {} | {:.4} | {:.4} | {:.4} ± {:.4} | {:.3} | {:.3} | {:.3} |",
+                esc(&r.name),
+                r.mae,
+                r.rmse,
+                r.fold_mae_mean,
+                r.fold_mae_std,
+                t.fit_s,
+                t.predict_s,
+                t.wall_s
+            );
+        }
+        let _ = writeln!(out);
+    }
     let source = reference.map_or("", |r| r.source.as_str());
     for c in &results.classifiers {
         let r = reference.and_then(|r| r.classifiers.get(&c.name));

@@ -19,8 +19,8 @@ pub use plot::{
     NamedPoints, Polyline, confusion_heatmap_svg, line_plot_svg, outline_plot_svg, roc_curves_svg,
 };
 pub use results::{
-    ClassifierResult, DatasetInfo, ExperimentResults, PerClass, ProtocolInfo, SCHEMA_VERSION,
-    Timings, read_json, write_json,
+    ClassifierResult, DatasetInfo, ExperimentResults, PerClass, ProtocolInfo, RegressorResult,
+    SCHEMA_VERSION, Timings, read_json, write_json,
 };
 
 use crate::{EvalError, Result};

@@ -9,6 +9,7 @@
 //! | `dataset` | object | [`DatasetInfo`]: `source` (path or simulator description), `n_samples`, `n_features`, `class_names` (label `c` is `class_names[c]`), `class_counts` (samples per class), `n_groups` (distinct physical objects / trials) |
 //! | `protocol` | object | [`ProtocolInfo`]: `splitter` (the [`Splitter`] config with its `kind` tag), `n_folds`, `seed` (or `null`), `grouped` (true when no group straddles a split), `standardize` (free text: how features were scaled, e.g. `"z-score fitted on each training fold"`) |
 //! | `classifiers` | array | one [`ClassifierResult`] per classifier, in run order |
+//! | `regressors` | array, optional | one [`RegressorResult`] per regressor (`name`, pooled out-of-fold `mae` and `rmse`, `fold_mae` with `fold_mae_mean` / `fold_mae_std`, `timings`); omitted when empty |
 //! | `reference` | any JSON, optional | the paper's numbers the run is compared with, verbatim (e.g. `reference/paper1_pressure_descriptor.json`); omitted when absent |
 //! | `notes` | array of strings | warnings and remarks (e.g. split warnings, deviations from the paper) |
 //!
@@ -53,6 +54,9 @@ pub struct ExperimentResults {
     pub protocol: ProtocolInfo,
     /// One entry per classifier.
     pub classifiers: Vec<ClassifierResult>,
+    /// One entry per regressor (e.g. paper 3's elasticity regression).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub regressors: Vec<RegressorResult>,
     /// The paper's numbers, verbatim, when the run reproduces a paper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<serde_json::Value>,
@@ -74,6 +78,7 @@ impl ExperimentResults {
             dataset,
             protocol,
             classifiers: Vec::new(),
+            regressors: Vec::new(),
             reference: None,
             notes: Vec::new(),
         }
@@ -191,6 +196,25 @@ pub struct PerClass {
     pub fpr: f64,
     /// One-vs-rest ROC AUC of the pooled scores; `None` when undefined.
     pub auc: Option<f64>,
+}
+
+/// The result of one regressor: pooled out-of-fold errors, in the targets' unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RegressorResult {
+    /// Regressor name.
+    pub name: String,
+    /// Mean absolute error of the pooled out-of-fold predictions.
+    pub mae: f64,
+    /// Root mean squared error of the pooled out-of-fold predictions.
+    pub rmse: f64,
+    /// MAE of each test fold.
+    pub fold_mae: Vec<f64>,
+    /// Mean of `fold_mae`.
+    pub fold_mae_mean: f64,
+    /// Population standard deviation of `fold_mae`.
+    pub fold_mae_std: f64,
+    /// Times in seconds.
+    pub timings: Timings,
 }
 
 /// Times of one classifier's run, seconds.
