@@ -50,8 +50,8 @@ pub struct Fold {
 impl Fold {
     /// A fold whose training set is every index of `0..n` not in `test`.
     ///
-    /// `test` is sorted and deduplicated; indices `>= n` are dropped by the caller's
-    /// contract (use [`Fold::validate`] to check explicit lists).
+    /// `test` is sorted and deduplicated. An index `>= n` stays in `test` (and makes
+    /// [`Fold::validate`] fail), so check hand-made lists with it.
     pub fn from_test(mut test: Vec<usize>, n: usize) -> Self {
         test.sort_unstable();
         test.dedup();

@@ -366,3 +366,73 @@ fn svg_plots_exist_and_name_the_classes() {
     assert!(text.contains("estimated outline") && text.contains("significant points"));
     assert!(text.matches("<rect").count() >= 100, "one cell per pixel");
 }
+
+// End-to-end golden: StratifiedKFold(4) (unshuffled) + nearest centroid (scores = minus the
+// squared distance) + pooled confusion matrix and one-vs-rest AUC, as p1_classifiers_cv.py
+// pools them. scikit-learn 1.9.1 / numpy 2.4:
+//   rng = np.random.default_rng(3)
+//   y = np.repeat([0, 1, 2], 8); rng.shuffle(y)
+//   ctr = np.array([[0.0, 0.0], [1.0, 0.2], [0.3, 1.1]])
+//   X = np.round(ctr[y] + rng.normal(0, 0.6, size=(24, 2)), 3)
+//   pred = np.empty_like(y); S = np.zeros((24, 3)); accs = []
+//   for tr, te in StratifiedKFold(4).split(X, y):
+//       cls = np.unique(y[tr])
+//       C = np.array([X[tr][y[tr] == c].mean(0) for c in cls])
+//       s = -((X[te][:, None, :] - C[None]) ** 2).sum(-1)
+//       pred[te] = cls[np.argmax(s, 1)]; S[np.ix_(te, cls)] = s
+//       accs.append(float(np.mean(pred[te] == y[te])))
+//   confusion_matrix(y, pred, labels=[0, 1, 2]); [roc_auc_score(y == c, S[:, c]) for c in range(3)]
+#[test]
+fn pooled_cross_validation_matches_sklearn() {
+    #[rustfmt::skip]
+    let x = [
+        [0.367, -0.034], [1.289, 0.057], [1.575, 0.08], [0.315, 2.027], [0.327, -0.303],
+        [0.19, 1.424], [1.161, -0.162], [0.154, 1.701], [0.468, 0.025], [1.53, 0.548],
+        [0.355, 1.502], [-1.697, 0.613], [-0.576, -1.001], [1.166, 0.62], [-0.267, -0.646],
+        [1.016, 0.168], [1.143, 1.548], [0.416, 1.767], [0.877, -0.356], [0.35, 0.35],
+        [-0.129, -0.47], [0.137, -1.496], [0.714, 1.395], [-0.683, 1.137],
+    ];
+    let y = vec![
+        1, 1, 1, 2, 0, 2, 0, 2, 1, 1, 2, 0, 0, 1, 0, 1, 2, 2, 1, 0, 0, 0, 2, 2,
+    ];
+    let labels = Labels::new(vec!["a".into(), "b".into(), "c".into()], y).unwrap();
+    let data = TabularDataset::new(
+        Array2::from_shape_vec((24, 2), x.iter().flatten().copied().collect()).unwrap(),
+        vec!["f0".into(), "f1".into()],
+        labels,
+    )
+    .unwrap();
+    let folds = Splitter::Stratified {
+        k: 4,
+        shuffle: false,
+        seed: 0,
+    }
+    .split(&data.labels)
+    .unwrap();
+    let out = cross_validate(&Centroid, &data, &folds).unwrap();
+    assert_eq!(
+        out.predictions,
+        vec![
+            1, 1, 1, 2, 0, 2, 1, 2, 0, 1, 2, 0, 0, 1, 0, 1, 2, 2, 1, 1, 0, 0, 2, 2
+        ]
+    );
+    let r = summarize(&out, &data.labels).unwrap();
+    assert_eq!(
+        r.confusion_counts,
+        vec![vec![6, 2, 0], vec![1, 7, 0], vec![0, 0, 8]]
+    );
+    let want_fold = [
+        0.8333333333333334,
+        0.8333333333333334,
+        0.8333333333333334,
+        1.0,
+    ];
+    for (a, b) in r.fold_accuracy.iter().zip(want_fold) {
+        approx::assert_relative_eq!(*a, b, epsilon = 1e-12);
+    }
+    approx::assert_relative_eq!(r.fold_accuracy_std, 0.0721687836487032, epsilon = 1e-12);
+    approx::assert_relative_eq!(r.accuracy, 21.0 / 24.0, epsilon = 1e-12);
+    for (p, want) in r.per_class.iter().zip([0.78125, 0.9375, 0.9921875]) {
+        approx::assert_relative_eq!(p.auc.unwrap(), want, epsilon = 1e-12);
+    }
+}
