@@ -594,6 +594,38 @@ mod tests {
     }
 
     #[test]
+    fn synthetic_ten_classes_like_scikit_learn() {
+        // The synthetic 400 × 40, 10-class data (`svm::testdata::make_synthetic`, dumped by
+        // `SVM_MLP_DUMP_CSV=synth.csv cargo bench --bench svm_mlp`), train rows 0..300,
+        // test rows 300..400. scikit-learn 1.9.1, five seeds:
+        //
+        // m = make_pipeline(StandardScaler(), MLPClassifier(hidden_layer_sizes=(100,),
+        //                   max_iter=2000, random_state=s)).fit(X[:300], y[:300])
+        // accuracy 0.94 0.94 0.96 0.94 0.93 (mean 0.942); n_iter_ 231 228 225 237 228;
+        // loss_ 0.01027 0.01017 0.01026 0.01030 0.01024
+        //
+        // Initialisations differ from scikit-learn's, so compare within a few points.
+        use crate::preprocessing::StandardScaler;
+        let (x, y) = crate::svm::testdata::make_synthetic(400, 40, 10, 0);
+        let (xtr, xte) = x.view().split_at(Axis(0), 300);
+        let scaler = StandardScaler::fit(xtr).unwrap();
+        let (ztr, zte) = (
+            scaler.transform(xtr).unwrap(),
+            scaler.transform(xte).unwrap(),
+        );
+        let m = small(MlpParams::default())
+            .fit_mlp(ztr.view(), &y[..300])
+            .unwrap();
+        let pred = m.predict(zte.view()).unwrap();
+        let acc = pred.iter().zip(&y[300..]).filter(|(a, b)| a == b).count() as f64 / 100.0;
+        assert!(acc >= 0.90, "accuracy {acc}");
+        assert!(m.converged());
+        assert!((150..400).contains(&m.n_iter()), "n_iter {}", m.n_iter());
+        let last = *m.loss_curve().last().unwrap();
+        assert!((0.006..0.016).contains(&last), "final epoch loss {last}");
+    }
+
+    #[test]
     fn xor_is_learnt_with_a_fixed_seed() {
         let x = array![[0.0, 0.0], [0.0, 1.0], [1.0, 0.0], [1.0, 1.0]];
         let y = [0, 1, 1, 0];

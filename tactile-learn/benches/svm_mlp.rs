@@ -1,0 +1,187 @@
+//! Fit + predict and stratified 10-fold cross-validation of the SVM (RBF and linear) and
+//! the MLP(100) on the synthetic 400 × 40, 10-class data of the peer `p1_classifiers_cv.py`
+//! (`make_synthetic`: same recipe, our own seeded RNG).
+//!
+//! The `cv10/*` entries time what the peer times: every fold standardizes inside the
+//! training rows (the peer's `make_pipeline(StandardScaler(), clf)`), fits, predicts and
+//! computes the class scores of the held-out rows. The out-of-fold accuracy of each learner is
+//! printed once before timing.
+//!
+//! Run: `cargo bench -p tactile-learn --bench svm_mlp`; the peer on the same machine:
+//! `python p1_classifiers_cv.py --synthetic --only mlp svm_rbf`. With the environment
+//! variable `SVM_MLP_DUMP_CSV=FILE` the bench first writes its data set (features `f0..`,
+//! then `label`), so the peer can also run on exactly these rows (`--csv FILE`).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use ndarray::{Array2, Axis};
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use tactile_core::{Classifier, ParamGuard};
+use tactile_learn::mlp::MlpParams;
+use tactile_learn::preprocessing::Standardized;
+use tactile_learn::svm::{Kernel, Linear, SvmParams};
+
+/// `make_synthetic(n, d, classes, seed, sep=0.7, noise=1.0)` of the peer.
+fn make_synthetic(n: usize, d: usize, classes: usize, seed: u64) -> (Array2<f64>, Vec<usize>) {
+    let (sep, noise) = (0.7, 1.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let normal = Normal::new(0.0, 1.0).expect("valid");
+    let per = n / classes;
+    let blocks = if d.is_multiple_of(4) { 4 } else { 1 };
+    let m = d / blocks;
+    let base: Vec<f64> = (0..blocks)
+        .flat_map(|b| {
+            (0..m).map(move |i| {
+                let level = if m > 1 {
+                    i as f64 / (m - 1) as f64
+                } else {
+                    0.0
+                };
+                (b + 1) as f64 * 2.0 * level.sqrt()
+            })
+        })
+        .collect();
+    let protos: Vec<Vec<f64>> = (0..classes)
+        .map(|_| {
+            base.iter()
+                .map(|b| b + sep * normal.sample(&mut rng))
+                .collect()
+        })
+        .collect();
+    let mut x = Array2::zeros((per * classes, d));
+    let mut y = Vec::with_capacity(per * classes);
+    for (c, proto) in protos.iter().enumerate() {
+        for s in 0..per {
+            for j in 0..d {
+                x[[c * per + s, j]] = proto[j] + noise * normal.sample(&mut rng);
+            }
+            y.push(c);
+        }
+    }
+    let mut perm: Vec<usize> = (0..y.len()).collect();
+    perm.shuffle(&mut rng);
+    let x = x.select(Axis(0), &perm);
+    let y = perm.iter().map(|&i| y[i]).collect();
+    (x, y)
+}
+
+/// Stratified fold of every row: each class's rows are shuffled and dealt round-robin.
+fn stratified_folds(y: &[usize], k: usize, seed: u64) -> Vec<usize> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut fold = vec![0; y.len()];
+    let n_classes = y.iter().max().map_or(0, |m| m + 1);
+    let mut offset = 0;
+    for c in 0..n_classes {
+        let mut rows: Vec<usize> = (0..y.len()).filter(|&i| y[i] == c).collect();
+        rows.shuffle(&mut rng);
+        for (r, &i) in rows.iter().enumerate() {
+            fold[i] = (r + offset) % k;
+        }
+        offset += rows.len();
+    }
+    fold
+}
+
+/// One full cross-validation: returns the accuracy (so nothing is optimized away).
+fn cross_validate(clf: &dyn Classifier, x: &Array2<f64>, y: &[usize], fold: &[usize]) -> f64 {
+    let k = fold.iter().max().map_or(0, |m| m + 1);
+    let mut correct = 0;
+    for f in 0..k {
+        let tr: Vec<usize> = (0..y.len()).filter(|&i| fold[i] != f).collect();
+        let te: Vec<usize> = (0..y.len()).filter(|&i| fold[i] == f).collect();
+        let xtr = x.select(Axis(0), &tr);
+        let ytr: Vec<usize> = tr.iter().map(|&i| y[i]).collect();
+        let xte = x.select(Axis(0), &te);
+        let m = clf.fit(xtr.view(), &ytr).expect("fit");
+        let pred = m.predict(xte.view()).expect("predict");
+        black_box(m.scores(xte.view()).expect("scores"));
+        correct += pred.iter().zip(&te).filter(|(p, i)| **p == y[**i]).count();
+    }
+    correct as f64 / y.len() as f64
+}
+
+fn classifiers() -> Vec<(&'static str, Box<dyn Classifier>)> {
+    vec![
+        (
+            "svm_rbf",
+            Box::new(SvmParams::default().check().expect("valid")),
+        ),
+        (
+            "svm_linear",
+            Box::new(
+                SvmParams::with_kernel(Kernel::Linear(Linear {}))
+                    .check()
+                    .expect("valid"),
+            ),
+        ),
+        (
+            "mlp100",
+            Box::new(MlpParams::default().check().expect("valid")),
+        ),
+    ]
+}
+
+fn bench(c: &mut Criterion) {
+    let (x, y) = make_synthetic(400, 40, 10, 0);
+    let fold = stratified_folds(&y, 10, 0);
+    if let Ok(path) = std::env::var("SVM_MLP_DUMP_CSV") {
+        let mut out: Vec<String> = vec![
+            (0..x.ncols())
+                .map(|j| format!("f{j}"))
+                .chain(["label".to_string()])
+                .collect::<Vec<_>>()
+                .join(","),
+        ];
+        for (row, label) in x.rows().into_iter().zip(&y) {
+            let mut line: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+            line.push(label.to_string());
+            out.push(line.join(","));
+        }
+        std::fs::write(&path, out.join("\n") + "\n").expect("write the CSV dump");
+        eprintln!("wrote {path}");
+    }
+
+    let tr: Vec<usize> = (0..y.len()).filter(|&i| fold[i] != 0).collect();
+    let te: Vec<usize> = (0..y.len()).filter(|&i| fold[i] == 0).collect();
+    let xtr = x.select(Axis(0), &tr);
+    let ytr: Vec<usize> = tr.iter().map(|&i| y[i]).collect();
+    let xte = x.select(Axis(0), &te);
+
+    for (name, clf) in classifiers() {
+        let pipeline = Standardized::from_box(clf);
+        let acc = cross_validate(&pipeline, &x, &y, &fold);
+        eprintln!("cv10 accuracy {name}: {acc:.4}");
+    }
+
+    let mut g = c.benchmark_group("fit_predict");
+    g.sample_size(10);
+    for (name, clf) in classifiers() {
+        let pipeline = Standardized::from_box(clf);
+        g.bench_with_input(BenchmarkId::new(name, "360x40"), &(), |b, _| {
+            b.iter(|| {
+                let m = pipeline.fit(xtr.view(), &ytr).expect("fit");
+                black_box(m.scores(xte.view()).expect("scores"))
+            })
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("cv10");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(10));
+    for (name, clf) in classifiers() {
+        let pipeline = Standardized::from_box(clf);
+        g.bench_with_input(BenchmarkId::new(name, "400x40"), &(), |b, _| {
+            b.iter(|| black_box(cross_validate(&pipeline, &x, &y, &fold)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
