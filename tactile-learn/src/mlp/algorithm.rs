@@ -374,7 +374,9 @@ impl Mlp {
     /// ```
     ///
     /// # Errors
-    /// As [`Classifier::fit`].
+    /// As [`Classifier::fit`]; a training loss that diverged to NaN or infinity in every
+    /// restart (far too large a learning rate) is an error rather than a model that
+    /// predicts NaN.
     pub fn fit_mlp(&self, x: ArrayView2<'_, f64>, y: &[usize]) -> Result<FittedMlp> {
         let classes = check_fit_input(x, y)?;
         let p = &self.params;
@@ -407,6 +409,16 @@ impl Mlp {
                 "must be at least 1",
             ));
         };
+        if !run.final_loss.is_finite() {
+            return Err(crate::LearnError::NotConverged {
+                algorithm: format!(
+                    "mlp (the training loss diverged to {}; lower learning_rate)",
+                    run.final_loss
+                ),
+                iterations: run.loss_curve.len(),
+            }
+            .into());
+        }
         Ok(FittedMlp {
             classes,
             n_features: x.ncols(),
@@ -623,6 +635,42 @@ mod tests {
         assert!((150..400).contains(&m.n_iter()), "n_iter {}", m.n_iter());
         let last = *m.loss_curve().last().unwrap();
         assert!((0.006..0.016).contains(&last), "final epoch loss {last}");
+    }
+
+    #[test]
+    fn divergence_is_an_error_not_a_nan_model() {
+        let x = array![[0.0, 1e3], [1.0, -1e3], [2.0, 1e3], [3.0, -1e3]];
+        let r = small(MlpParams {
+            hidden: 4,
+            loss: Loss::LeastSquares,
+            output: Output::Identity,
+            learning_rate: 1e300,
+            alpha: 0.0,
+            max_iter: 200,
+            ..MlpParams::default()
+        })
+        .fit_mlp(x.view(), &[0, 1, 0, 1]);
+        let e = r.expect_err("a step of 1e300 on inputs of 1e3 must overflow");
+        assert!(e.to_string().contains("diverged"), "{e}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(16))]
+        #[test]
+        fn probabilities_sum_to_one(
+            vals in proptest::collection::vec(-5.0f64..5.0, 12),
+            seed in 0u64..1000,
+        ) {
+            let x = Array2::from_shape_vec((6, 2), vals).unwrap();
+            let m = small(MlpParams { hidden: 3, max_iter: 20, seed, ..MlpParams::default() })
+                .fit_mlp(x.view(), &[0, 1, 2, 0, 1, 2])
+                .unwrap();
+            let p = m.predict_proba(x.view()).unwrap();
+            for row in p.rows() {
+                proptest::prop_assert!((row.sum() - 1.0).abs() < 1e-12);
+                proptest::prop_assert!(row.iter().all(|&v| (0.0..=1.0).contains(&v)));
+            }
+        }
     }
 
     #[test]

@@ -114,3 +114,69 @@ pub fn register(reg: &mut Registry) -> Result<()> {
     )?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tactile_core::PluginConfig;
+
+    fn reg() -> Registry {
+        let mut r = Registry::new();
+        register(&mut r).unwrap();
+        r
+    }
+
+    #[test]
+    fn aliases_fix_the_kernel_and_standardize_by_default() {
+        let r = reg();
+        let x = ndarray::array![[0.0, 100.0], [0.1, 300.0], [3.0, 100.0], [3.1, 300.0]];
+        let y = [0, 0, 1, 1];
+        for name in ["svm", "svm_linear", "svm_rbf"] {
+            let clf = r.classifiers.build(&PluginConfig::named(name)).unwrap();
+            let m = clf.fit(x.view(), &y).unwrap();
+            assert_eq!(m.predict(x.view()).unwrap(), y, "{name}");
+            let json = serde_json::to_value(&m).unwrap();
+            assert_eq!(json["model"], "standardized", "{name}");
+            let plain = r
+                .classifiers
+                .build(&PluginConfig::with_params(
+                    name,
+                    serde_json::json!({"standardize": false}),
+                ))
+                .unwrap();
+            let json = serde_json::to_value(plain.fit(x.view(), &y).unwrap()).unwrap();
+            assert_eq!(json["model"], "svm", "{name}");
+            let kernel = &json["kernel"]["type"];
+            match name {
+                "svm_linear" => assert_eq!(kernel, "linear"),
+                _ => assert_eq!(kernel, "rbf"),
+            }
+        }
+    }
+
+    #[test]
+    fn bad_configs_are_typed_errors() {
+        let r = reg();
+        let cases = [
+            ("svm", serde_json::json!({"c": 0})),
+            ("svm", serde_json::json!({"kernel": "sigmoid"})),
+            ("svm", serde_json::json!({"gama": 1})),
+            ("svm_rbf", serde_json::json!({"kernel": "linear"})),
+            ("svm_linear", serde_json::json!({"kernel": {"type": "rbf"}})),
+            (
+                "svm_rbf",
+                serde_json::json!({"kernel": {"type": "rbf", "gamma": -1}}),
+            ),
+        ];
+        for (name, params) in cases {
+            let e = r
+                .classifiers
+                .build(&PluginConfig::with_params(name, params.clone()))
+                .err();
+            assert!(
+                matches!(e, Some(Error::InvalidParam { .. } | Error::Config { .. })),
+                "{name} {params}: {e:?}"
+            );
+        }
+    }
+}
