@@ -228,13 +228,23 @@ fn log_kernel_sum(v: &[f64], q: f64, h: f64, exact: bool) -> f64 {
     }
     let zmin = dmin / h;
     let zmin2 = zmin * zmin;
+    if !zmin2.is_finite() {
+        // |q − x| / h overflows (values near f64::MAX): the density underflows to zero
+        return f64::NEG_INFINITY;
+    }
     let (lo, hi) = if exact {
         (0, v.len())
     } else {
         let r = h * (zmin2 + 2.0 * CUTOFF_HALF_Z2).sqrt();
+        // the nearest value (index p or p − 1) stays inside even if r rounds below dmin
+        let nearest = if p < v.len() && v[p] - q <= dmin {
+            p
+        } else {
+            p - 1
+        };
         (
-            v.partition_point(|&a| a < q - r),
-            v.partition_point(|&a| a <= q + r),
+            v.partition_point(|&a| a < q - r).min(nearest),
+            v.partition_point(|&a| a <= q + r).max(nearest + 1),
         )
     };
     let mut s = 0.0;
@@ -242,7 +252,7 @@ fn log_kernel_sum(v: &[f64], q: f64, h: f64, exact: bool) -> f64 {
         let z = (q - a) / h;
         s += (-0.5 * (z * z - zmin2)).exp();
     }
-    // the nearest value is always inside the window, so s >= ~1
+    // the nearest value is always summed and contributes exp(0) = 1, so s >= 1
     -0.5 * zmin2 + s.ln()
 }
 
@@ -339,6 +349,16 @@ mod tests {
         let jll = m.joint_log_likelihood(array![[1e6]].view()).unwrap();
         assert!(jll.iter().all(|v| v.is_finite()));
         assert_eq!(m.predict(array![[1e6], [-1e6]].view()).unwrap(), vec![1, 0]);
+    }
+
+    #[test]
+    fn tiny_bandwidth_keeps_the_nearest_value() {
+        let v = [0.0, 1.0, 2.0];
+        // r = h * sqrt(z² + 80) rounds to dmin: the nearest value must still count
+        let l = log_kernel_sum(&v, 0.75, 1e-6, false);
+        assert!(l.is_finite());
+        assert_eq!(l, log_kernel_sum(&v, 0.75, 1e-6, true));
+        assert_eq!(log_kernel_sum(&v, 1e300, 1e-12, false), f64::NEG_INFINITY);
     }
 
     #[test]

@@ -336,8 +336,17 @@ impl FittedClassifier for KnnModel {
                     }
                 }
             }
-            let s = out.sum();
-            out /= s;
+            let s: f64 = out.sum();
+            if s > 0.0 && s.is_finite() {
+                out /= s;
+            } else {
+                // distance weights that all underflow (distances near f64::MAX): count
+                // the neighbours uniformly instead of dividing by zero
+                out.fill(0.0);
+                for &(_, i) in nb {
+                    out[self.y_index[i]] += 1.0 / self.k as f64;
+                }
+            }
         }
         Ok(Scores {
             kind: ScoreKind::Probability,
