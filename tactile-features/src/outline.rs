@@ -296,22 +296,33 @@ mod tests {
 
     #[test]
     fn ties_on_a_ray_keep_the_farthest_pixel() {
-        // an L shape: pixels (0,0) and (0,1)... build a ray tie by a concave notch
-        let mut m = Array2::from_elem((5, 5), true);
-        m[[2, 4]] = false;
-        m[[2, 3]] = false; // a notch from the right reaching column 3
-        let f = outer_frame(&m, &grid(5), &grid(5)).unwrap();
-        let mut angles: Vec<f64> = f
-            .pixels
+        // a one-pixel-wide bar: every pixel lies on the ray at 0 or at pi from the centre
+        let mut m = Array2::from_elem((3, 7), false);
+        for c in 1..6 {
+            m[[1, c]] = true;
+        }
+        let f = outer_frame(&m, &grid(7), &grid(3)).unwrap();
+        assert_eq!(f.pixels, vec![(1, 5), (1, 1)]);
+        assert_eq!(f.region_pixels, 5);
+    }
+
+    #[test]
+    fn anisotropic_pitch_keeps_the_angular_order() {
+        let mut m = Array2::from_elem((9, 9), false);
+        for r in 2..7 {
+            for c in 1..8 {
+                m[[r, c]] = true;
+            }
+        }
+        let x: Vec<f64> = (0..9).map(|c| 3.0 * c as f64).collect();
+        let y: Vec<f64> = (0..9).map(|r| 5.0 * r as f64).collect();
+        let f = outer_frame(&m, &x, &y).unwrap();
+        let ang: Vec<f64> = f
+            .points_mm
             .iter()
-            .map(|&(r, c)| {
-                let n = f.region_pixels as f64;
-                let _ = n;
-                (r as f64 - f.centre_mm[1]).atan2(c as f64 - f.centre_mm[0])
-            })
+            .map(|p| (p[1] - f.centre_mm[1]).atan2(p[0] - f.centre_mm[0]))
             .collect();
-        let before = angles.len();
-        angles.dedup();
-        assert_eq!(before, angles.len(), "one pixel per angle");
+        assert!(ang.windows(2).all(|w| w[0] < w[1]), "{ang:?}");
+        assert_eq!(f.pixels.len(), 2 * 7 + 2 * 3);
     }
 }

@@ -10,29 +10,44 @@
 //! agree whenever the farthest point projects inside the segment, which is the usual case
 //! (see the golden tests).
 
-/// Squared distance from `p` to the segment `a`–`b` (to `a` when the segment is a point).
+/// Index within `pts` of the point farthest from the segment `a`–`b` (from `a` when the
+/// segment is a point), if its distance exceeds √eps2; the first such index on ties.
+///
+/// Division-free and branch-light: with d = b − a, L = |d|² and t = clamp((p − a)·d, 0, L),
+/// the residual r = (p − a)·L − t·d has |r|² = dist² × L², compared with eps2 × L².
 #[inline]
-fn seg_dist2(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+fn farthest_beyond(pts: &[[f64; 2]], a: [f64; 2], b: [f64; 2], eps2: f64) -> Option<usize> {
     let dx = b[0] - a[0];
     let dy = b[1] - a[1];
-    let px = p[0] - a[0];
-    let py = p[1] - a[1];
     let len2 = dx * dx + dy * dy;
+    let mut best = None;
     if len2 > 0.0 {
-        let t = px * dx + py * dy;
-        if t <= 0.0 {
-            px * px + py * py
-        } else if t >= len2 {
-            let qx = p[0] - b[0];
-            let qy = p[1] - b[1];
-            qx * qx + qy * qy
-        } else {
-            let cross = px * dy - py * dx;
-            cross * cross / len2
+        let mut best_s = eps2 * len2 * len2;
+        for (k, p) in pts.iter().enumerate() {
+            let px = p[0] - a[0];
+            let py = p[1] - a[1];
+            let t = (px * dx + py * dy).clamp(0.0, len2);
+            let rx = px * len2 - t * dx;
+            let ry = py * len2 - t * dy;
+            let s = rx * rx + ry * ry;
+            if s > best_s {
+                best_s = s;
+                best = Some(k);
+            }
         }
     } else {
-        px * px + py * py
+        let mut best_s = eps2;
+        for (k, p) in pts.iter().enumerate() {
+            let px = p[0] - a[0];
+            let py = p[1] - a[1];
+            let s = px * px + py * py;
+            if s > best_s {
+                best_s = s;
+                best = Some(k);
+            }
+        }
     }
+    best
 }
 
 /// Run DP on `points[lo..=hi]`, marking kept interior points in `keep` (endpoints are the
@@ -50,18 +65,8 @@ fn dp_mark(
         stack.push((lo, hi));
     }
     while let Some((s, e)) = stack.pop() {
-        let a = points[s];
-        let b = points[e];
-        let mut best = s;
-        let mut best_d2 = eps2;
-        for (k, &p) in points[s + 1..e].iter().enumerate() {
-            let d2 = seg_dist2(p, a, b);
-            if d2 > best_d2 {
-                best_d2 = d2;
-                best = s + 1 + k;
-            }
-        }
-        if best != s {
+        if let Some(k) = farthest_beyond(&points[s + 1..e], points[s], points[e], eps2) {
+            let best = s + 1 + k;
             keep[best] = true;
             if best > s + 1 {
                 stack.push((s, best));
@@ -214,7 +219,6 @@ pub fn douglas_peucker_closed(ring: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
 /// and removes the non-corner vertex that DP keeps when an edge is parallel to the chord
 /// it is split from (a regular pentagon's edge is parallel to a diagonal).
 fn prune_ring(ring: &[[f64; 2]], kept: &mut Vec<usize>, eps2: f64) {
-    let n = ring.len();
     loop {
         let mut changed = false;
         let mut k = 0;
@@ -222,17 +226,13 @@ fn prune_ring(ring: &[[f64; 2]], kept: &mut Vec<usize>, eps2: f64) {
             let m = kept.len();
             let (s, e) = (kept[(k + m - 1) % m], kept[(k + 1) % m]);
             let (a, b) = (ring[s], ring[e]);
-            let mut i = (s + 1) % n;
-            let mut ok = true;
-            while i != e {
-                // a NaN distance also refuses the removal
-                let d2 = seg_dist2(ring[i], a, b);
-                if d2.is_nan() || d2 > eps2 {
-                    ok = false;
-                    break;
-                }
-                i = (i + 1) % n;
-            }
+            // the span strictly between s and e, possibly wrapping past the end
+            let ok = if s < e {
+                farthest_beyond(&ring[s + 1..e], a, b, eps2).is_none()
+            } else {
+                farthest_beyond(&ring[s + 1..], a, b, eps2).is_none()
+                    && farthest_beyond(&ring[..e], a, b, eps2).is_none()
+            };
             if ok {
                 kept.remove(k);
                 changed = true;

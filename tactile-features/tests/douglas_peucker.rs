@@ -248,3 +248,85 @@ proptest! {
         }
     }
 }
+
+fn recipe(n: usize, noise: f64, seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let normal = Normal::new(0.0, noise).unwrap();
+    let verts: Vec<[f64; 2]> = (0..5)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / 5.0 + std::f64::consts::FRAC_PI_2;
+            [100.0 * t.cos(), 100.0 * t.sin()]
+        })
+        .collect();
+    let ring = (0..n)
+        .map(|j| {
+            let t = j as f64 / n as f64 * 5.0;
+            let i = t.floor() as usize;
+            let f = t - i as f64;
+            let (a, b) = (verts[i], verts[(i + 1) % 5]);
+            [
+                a[0] * (1.0 - f) + b[0] * f + normal.sample(&mut rng),
+                a[1] * (1.0 - f) + b[1] * f + normal.sample(&mut rng),
+            ]
+        })
+        .collect();
+    (ring, verts)
+}
+
+/// The peer's pentagon recipe without jitter: 5 edges at every size, each vertex at a
+/// corner or within ε of it (an edge parallel to the split chord makes every point of it
+/// equally far, so DP may pick a point up to ε past the corner, which then lies within ε).
+#[test]
+fn clean_pentagon_gives_five_edges_at_every_size() {
+    for n in [100usize, 1_000, 10_000, 100_000] {
+        let (ring, verts) = recipe(n, 0.0, 0);
+        let k = douglas_peucker_closed(&ring, 2.0);
+        assert_eq!(k.len(), 5, "n = {n}: {k:?}");
+        for &i in &k {
+            let near = verts
+                .iter()
+                .map(|v| ((ring[i][0] - v[0]).powi(2) + (ring[i][1] - v[1]).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                near <= 2.0 / (72f64.to_radians().sin()) + 1e-9,
+                "n = {n}: {i} at {near}"
+            );
+        }
+    }
+}
+
+/// The peer's noisy recipe (k = 5, r = 100, N(0, 0.2²), ε = 2) with a seeded ChaCha8 RNG
+/// instead of numpy's. Every corner gets a kept vertex and no vertex lies mid-edge; but a
+/// guarantee-keeping DP may keep *two* vertices straddling a corner when the corner point
+/// itself is not the farthest (here at n = 1000: [189, 204, 400, 599, 800, 999]). OpenCV's
+/// clean-up removes such pairs at the price of the ε guarantee; ours keeps the guarantee.
+#[test]
+fn noisy_pentagon_recipe_keeps_every_corner_and_nothing_mid_edge() {
+    let mut counts = Vec::new();
+    for (n, seed) in [(100usize, 0u64), (1_000, 1), (10_000, 2), (100_000, 3)] {
+        let (ring, verts) = recipe(n, 0.2, seed);
+        let k = douglas_peucker_closed(&ring, 2.0);
+        let d = |p: [f64; 2], q: [f64; 2]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+        for v in &verts {
+            let near = k
+                .iter()
+                .map(|&i| d(ring[i], *v))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                near < 8.0,
+                "n = {n}: corner {v:?} has no vertex within 8 mm ({k:?})"
+            );
+        }
+        for &i in &k {
+            let near = verts
+                .iter()
+                .map(|v| d(ring[i], *v))
+                .fold(f64::INFINITY, f64::min);
+            assert!(near < 8.0, "n = {n}: vertex {i} is mid-edge ({k:?})");
+        }
+        counts.push(k.len());
+    }
+    assert!(counts.iter().all(|&c| (5..=7).contains(&c)), "{counts:?}");
+}
