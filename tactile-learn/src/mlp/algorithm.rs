@@ -496,6 +496,26 @@ impl FittedMlp {
     /// The network outputs (rows × classes).
     fn outputs(&self, x: ArrayView2<'_, f64>) -> Result<Array2<f64>> {
         check_predict_input(x, self.n_features)?;
+        // a deserialized model is outside input: shapes must fit before the products
+        let (d, h, k) = (self.n_features, self.hidden, self.classes.len());
+        let net = &self.net;
+        if net.w1.dim() != (d, h)
+            || net.b1.len() != h
+            || net.w2.dim() != (h, k)
+            || net.b2.len() != k
+        {
+            return Err(tactile_core::Error::shape(
+                "weights of a fitted MLP (corrupt model file?)",
+                format!("{d}×{h}, {h}, {h}×{k}, {k}"),
+                format!(
+                    "{:?}, {}, {:?}, {}",
+                    net.w1.dim(),
+                    net.b1.len(),
+                    net.w2.dim(),
+                    net.b2.len()
+                ),
+            ));
+        }
         let n = x.nrows();
         let mut hidden = Array2::zeros((n, self.hidden));
         let mut out = Array2::zeros((n, self.classes.len()));
@@ -671,6 +691,25 @@ mod tests {
                 proptest::prop_assert!(row.iter().all(|&v| (0.0..=1.0).contains(&v)));
             }
         }
+    }
+
+    #[test]
+    fn corrupt_deserialized_model_is_an_error() {
+        let x = array![[0.0], [1.0]];
+        let m = small(MlpParams {
+            hidden: 2,
+            max_iter: 5,
+            ..MlpParams::default()
+        })
+        .fit_mlp(x.view(), &[0, 1])
+        .unwrap();
+        let mut json = serde_json::to_value(&m).unwrap();
+        json["hidden"] = serde_json::json!(3);
+        let bad: FittedMlp = serde_json::from_value(json).unwrap();
+        assert!(matches!(
+            bad.scores(x.view()),
+            Err(Error::ShapeMismatch { .. })
+        ));
     }
 
     #[test]

@@ -222,6 +222,7 @@ impl FittedSvm {
     /// [`tactile_core::Error::ShapeMismatch`], [`tactile_core::Error::NonFinite`].
     pub fn decision_ovo(&self, x: ArrayView2<'_, f64>) -> Result<Array2<f64>> {
         check_predict_input(x, self.n_features)?;
+        self.check_consistent()?;
         let n_pairs = self.intercept.len();
         if x.nrows() == 0 {
             return Ok(Array2::zeros((0, n_pairs)));
@@ -234,6 +235,39 @@ impl FittedSvm {
             }
         }
         Ok(dec)
+    }
+
+    /// A deserialized model is outside input: check that its arrays fit together before
+    /// they meet a matrix product (which would panic on a mismatch).
+    fn check_consistent(&self) -> Result<()> {
+        let k = self.classes.len();
+        let n_pairs = k * k.saturating_sub(1) / 2;
+        let what = "arrays of a fitted SVM (corrupt model file?)";
+        if k < 2 || self.intercept.len() != n_pairs || self.dual_coef.ncols() != n_pairs {
+            return Err(tactile_core::Error::shape(
+                what,
+                format!("{n_pairs} pairs for {k} classes"),
+                format!(
+                    "{} intercepts, {} coefficient columns",
+                    self.intercept.len(),
+                    self.dual_coef.ncols()
+                ),
+            ));
+        }
+        if self.support_vectors.ncols() != self.n_features
+            || self.support_vectors.nrows() != self.dual_coef.nrows()
+        {
+            return Err(tactile_core::Error::shape(
+                what,
+                format!("{} × {}", self.dual_coef.nrows(), self.n_features),
+                format!(
+                    "{} × {} support vectors",
+                    self.support_vectors.nrows(),
+                    self.support_vectors.ncols()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// libsvm's vote winners as class indices (into `classes()`).
@@ -803,6 +837,19 @@ mod tests {
                 epsilon = 1e-15
             );
         }
+    }
+
+    #[test]
+    fn corrupt_deserialized_model_is_an_error() {
+        let (x, y, t) = golden_data(36, 3);
+        let f = rbf().fit_svm(x.view(), &y).unwrap();
+        let mut json = serde_json::to_value(&f).unwrap();
+        json["intercept"] = serde_json::json!([0.0]);
+        let bad: FittedSvm = serde_json::from_value(json).unwrap();
+        assert!(matches!(
+            bad.scores(t.view()),
+            Err(Error::ShapeMismatch { .. })
+        ));
     }
 
     #[test]
