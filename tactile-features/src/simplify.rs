@@ -10,48 +10,87 @@
 //! agree whenever the farthest point projects inside the segment, which is the usual case
 //! (see the golden tests).
 
-/// Index within `pts` of the point farthest from the segment `a`–`b` (from `a` when the
-/// segment is a point), if its distance exceeds √eps2; the first such index on ties.
-///
-/// Division-free and branch-light: with d = b − a, L = |d|² and t = clamp((p − a)·d, 0, L),
-/// the residual r = (p − a)·L − t·d has |r|² = dist² × L², compared with eps2 × L².
-#[inline]
-fn farthest_beyond(pts: &[[f64; 2]], a: [f64; 2], b: [f64; 2], eps2: f64) -> Option<usize> {
-    let dx = b[0] - a[0];
-    let dy = b[1] - a[1];
-    let len2 = dx * dx + dy * dy;
-    let mut best = None;
-    if len2 > 0.0 {
-        let mut best_s = eps2 * len2 * len2;
-        for (k, p) in pts.iter().enumerate() {
-            let px = p[0] - a[0];
-            let py = p[1] - a[1];
-            let t = (px * dx + py * dy).clamp(0.0, len2);
-            let rx = px * len2 - t * dx;
-            let ry = py * len2 - t * dy;
-            let s = rx * rx + ry * ry;
-            if s > best_s {
-                best_s = s;
-                best = Some(k);
-            }
-        }
-    } else {
-        let mut best_s = eps2;
-        for (k, p) in pts.iter().enumerate() {
-            let px = p[0] - a[0];
-            let py = p[1] - a[1];
-            let s = px * px + py * py;
-            if s > best_s {
-                best_s = s;
-                best = Some(k);
-            }
-        }
-    }
-    best
+/// A segment prepared for many distance queries.
+struct Seg {
+    a: [f64; 2],
+    b: [f64; 2],
+    dx: f64,
+    dy: f64,
+    len2: f64,
 }
 
-/// Run DP on `points[lo..=hi]`, marking kept interior points in `keep` (endpoints are the
-/// caller's business). Iterative with an explicit stack.
+impl Seg {
+    #[inline(always)]
+    fn new(a: [f64; 2], b: [f64; 2]) -> Self {
+        let dx = b[0] - a[0];
+        let dy = b[1] - a[1];
+        Self {
+            a,
+            b,
+            dx,
+            dy,
+            len2: dx * dx + dy * dy,
+        }
+    }
+
+    /// The score of a distance-squared limit (see [`Seg::score`]).
+    #[inline(always)]
+    fn limit(&self, eps2: f64) -> f64 {
+        if self.len2 > 0.0 {
+            eps2 * self.len2
+        } else {
+            eps2
+        }
+    }
+
+    /// Squared distance from `p` to the segment, times L = |b − a|² when L > 0 (no
+    /// division): cross² inside the segment's slab, the squared endpoint distance × L
+    /// outside; the squared distance to `a` for a point-segment.
+    #[inline(always)]
+    fn score(&self, p: [f64; 2]) -> f64 {
+        let px = p[0] - self.a[0];
+        let py = p[1] - self.a[1];
+        if self.len2 > 0.0 {
+            let t = px * self.dx + py * self.dy;
+            if t <= 0.0 {
+                (px * px + py * py) * self.len2
+            } else if t >= self.len2 {
+                let qx = p[0] - self.b[0];
+                let qy = p[1] - self.b[1];
+                (qx * qx + qy * qy) * self.len2
+            } else {
+                let c = px * self.dy - py * self.dx;
+                c * c
+            }
+        } else {
+            px * px + py * py
+        }
+    }
+
+    /// Raise `best` to the highest score in `pts` above it; returns the offset of that
+    /// point in `pts` (the first on ties), if any.
+    #[inline]
+    fn farthest(&self, pts: &[[f64; 2]], best: &mut f64) -> Option<usize> {
+        let mut found = None;
+        for (k, &p) in pts.iter().enumerate() {
+            let s = self.score(p);
+            if s > *best {
+                *best = s;
+                found = Some(k);
+            }
+        }
+        found
+    }
+
+    /// True when every point of `pts` scores within `limit` (early exit; NaN is outside).
+    fn all_within(&self, pts: &[[f64; 2]], limit: f64) -> bool {
+        pts.iter().all(|&p| self.score(p) <= limit)
+    }
+}
+
+/// Run DP on the virtual index range `lo..=hi` of `points` (virtual index v is point
+/// `v % n`, so a range may wrap once past the end of a ring), marking kept interior points
+/// in `keep` (endpoints are the caller's business). Iterative with an explicit stack.
 fn dp_mark(
     points: &[[f64; 2]],
     lo: usize,
@@ -60,14 +99,29 @@ fn dp_mark(
     keep: &mut [bool],
     stack: &mut Vec<(usize, usize)>,
 ) {
+    let n = points.len();
     stack.clear();
     if hi > lo + 1 {
         stack.push((lo, hi));
     }
     while let Some((s, e)) = stack.pop() {
-        if let Some(k) = farthest_beyond(&points[s + 1..e], points[s], points[e], eps2) {
-            let best = s + 1 + k;
-            keep[best] = true;
+        let seg = Seg::new(points[s % n], points[e % n]);
+        let mut best_s = seg.limit(eps2);
+        // interior s+1..e as at most two real slices
+        let found = if e <= n || s + 1 >= n {
+            let off = if e <= n { 0 } else { n };
+            seg.farthest(&points[s + 1 - off..e - off], &mut best_s)
+                .map(|k| s + 1 + k)
+        } else {
+            let first = seg
+                .farthest(&points[s + 1..n], &mut best_s)
+                .map(|k| s + 1 + k);
+            seg.farthest(&points[..e - n], &mut best_s)
+                .map(|k| n + k)
+                .or(first)
+        };
+        if let Some(best) = found {
+            keep[best % n] = true;
             if best > s + 1 {
                 stack.push((s, best));
             }
@@ -150,7 +204,7 @@ pub fn douglas_peucker(points: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
 /// when every point coincides. At least two indices otherwise (`a` and `b`).
 ///
 /// # Complexity
-/// As [`douglas_peucker`], plus two O(N) passes, one O(N) copy and O(N) per clean-up
+/// As [`douglas_peucker`], plus two O(N) passes and O(N) per clean-up
 /// pass (usually one or two passes; O(N·K) worst case for K kept vertices).
 ///
 /// # Example
@@ -188,27 +242,29 @@ pub fn douglas_peucker_closed(ring: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
         return vec![0];
     }
     let (b, _) = far_from(a);
-    // rotate so that `a` is at 0 and close the ring: both arcs become contiguous slices
-    let mut rot = Vec::with_capacity(n + 1);
-    rot.extend_from_slice(&ring[a..]);
-    rot.extend_from_slice(&ring[..a]);
-    rot.push(ring[a]);
-    let bb = (b + n - a) % n;
-    let mut keep = vec![false; n + 1];
-    keep[0] = true;
-    keep[bb] = true;
+    // virtual indices: arc a -> b, then arc b -> a + n (wrapping once)
+    let bv = if b > a { b } else { b + n };
+    let mut keep = vec![false; n];
+    keep[a] = true;
+    keep[b] = true;
     let eps2 = epsilon * epsilon;
     let mut stack = Vec::with_capacity(64);
-    dp_mark(&rot, 0, bb, eps2, &mut keep, &mut stack);
-    dp_mark(&rot, bb, n, eps2, &mut keep, &mut stack);
-    // indices into `rot`, in ring order starting at `a`
-    let mut kept: Vec<usize> = keep[..n]
+    dp_mark(ring, a, bv, eps2, &mut keep, &mut stack);
+    dp_mark(ring, bv, a + n, eps2, &mut keep, &mut stack);
+    // kept indices in ring order starting at `a`
+    let mut kept: Vec<usize> = keep[a..]
         .iter()
         .enumerate()
-        .filter_map(|(i, &k)| k.then_some(i))
+        .filter_map(|(i, &k)| k.then_some(a + i))
+        .chain(
+            keep[..a]
+                .iter()
+                .enumerate()
+                .filter_map(|(i, &k)| k.then_some(i)),
+        )
         .collect();
-    prune_ring(&rot[..n], &mut kept, eps2);
-    let mut out: Vec<usize> = kept.into_iter().map(|i| (i + a) % n).collect();
+    prune_ring(ring, &mut kept, eps2);
+    let mut out = kept;
     out.sort_unstable();
     out
 }
@@ -225,13 +281,13 @@ fn prune_ring(ring: &[[f64; 2]], kept: &mut Vec<usize>, eps2: f64) {
         while kept.len() > 3 && k < kept.len() {
             let m = kept.len();
             let (s, e) = (kept[(k + m - 1) % m], kept[(k + 1) % m]);
-            let (a, b) = (ring[s], ring[e]);
+            let seg = Seg::new(ring[s], ring[e]);
+            let lim = seg.limit(eps2);
             // the span strictly between s and e, possibly wrapping past the end
             let ok = if s < e {
-                farthest_beyond(&ring[s + 1..e], a, b, eps2).is_none()
+                seg.all_within(&ring[s + 1..e], lim)
             } else {
-                farthest_beyond(&ring[s + 1..], a, b, eps2).is_none()
-                    && farthest_beyond(&ring[..e], a, b, eps2).is_none()
+                seg.all_within(&ring[s + 1..], lim) && seg.all_within(&ring[..e], lim)
             };
             if ok {
                 kept.remove(k);
