@@ -812,6 +812,56 @@ mod tests {
     }
 
     #[test]
+    fn golden_polynomial_three_classes() {
+        // m = SVC(kernel="poly", degree=3, coef0=1.0, C=1.0, gamma="scale",
+        //         decision_function_shape="ovo").fit(X, y)   # data(36, 3) as above
+        // m.n_support_ -> [9 12 10]; m._gamma -> 0.21428987788210346
+        let (x, y, t) = golden_data(36, 3);
+        let f = SvmParams::with_kernel(Kernel::Polynomial(crate::svm::Polynomial {
+            degree: 3,
+            gamma: Gamma::Scale,
+            coef0: 1.0,
+        }))
+        .check()
+        .unwrap()
+        .fit_svm(x.view(), &y)
+        .unwrap();
+        match f.kernel() {
+            FittedKernel::Polynomial { gamma, .. } => {
+                assert_abs_diff_eq!(*gamma, 0.21428987788210346, epsilon = 1e-14)
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(f.n_support(), &[9, 12, 10]);
+        let ovo = array![
+            [0.6325852889485055, 1.103465470520077, 2.2255515280935114],
+            [-1.124578942623049, 0.16122109888961933, 0.900249934978985],
+            [
+                -2.3532297225644467,
+                -1.5965656368611358,
+                -1.4695332415558626
+            ],
+            [-1.221202397853557, -0.5429486568780716, 0.15382008507536704],
+            [
+                -1.1734284692318677,
+                -0.6181729852837877,
+                -0.4590732809230089
+            ],
+            [
+                -1.8288461913186045,
+                -1.4363727112900997,
+                -1.2619934683960197
+            ]
+        ];
+        assert_close(&f.decision_ovo(t.view()).unwrap(), &ovo, 5e-3);
+        let want = [
+            0, 1, 2, 1, 2, 2, 0, 1, 2, 0, 1, 1, 0, 1, 1, 0, 1, 2, 0, 2, 2, 1, 2, 2, 0, 1, 2, 0, 1,
+            2, 0, 1, 2, 0, 1, 2,
+        ];
+        assert_eq!(f.predict_labels(x.view()).unwrap(), want);
+    }
+
+    #[test]
     fn gamma_value_and_auto_are_used() {
         let (x, y, _) = golden_data(36, 3);
         let auto = SvmParams::with_kernel(Kernel::Rbf(Rbf { gamma: Gamma::Auto }))
