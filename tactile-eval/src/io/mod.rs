@@ -18,7 +18,7 @@
 //! interrupted write leaves a partial file behind.
 //!
 //! # Compression
-//! A path whose name ends in `.gz` is written gzip-compressed. Readers do not look at the name:
+//! A path whose name ends in `.gz` is written gzip-compressed (fast level). Readers do not look at the name:
 //! a file that starts with the gzip magic bytes `1f 8b` is decompressed, any other file is read
 //! as it is. So `recordings.jsonl`, `recordings.jsonl.gz`, `table.csv.gz` and `x.npy.gz` all
 //! work with the same functions.
@@ -42,7 +42,9 @@
 //! (shown wrapped here; in the file each recording is on one line). `object` may be `null`.
 //! Blank lines are skipped. Numbers are written in the shortest form that parses back to the
 //! same `f64`, and this crate parses them back bit-exactly (including `-0.0`, subnormals and
-//! values such as `0.1 + 0.2`). JSON has no NaN or infinity, so a recording holding one is
+//! values such as `0.1 + 0.2`; it enables serde_json's `float_roundtrip` feature for that,
+//! since serde_json's default parser is off by one unit in the last place on some inputs).
+//! Another JSON reader must parse numbers with correct rounding to get the same bits. JSON has no NaN or infinity, so a recording holding one is
 //! refused by the writer; readers and writers both run [`Recording::validate`] (at least one
 //! frame, time never going back, the same pads in every frame).
 //!
@@ -308,7 +310,9 @@ pub(crate) fn is_gz_path(path: &Path) -> bool {
 /// A file being written: plain or gzip, finished explicitly so errors are not lost on drop.
 pub(crate) enum OutFile {
     Plain(BufWriter<File>),
-    Gz(GzEncoder<BufWriter<File>>),
+    // The outer buffer matters: serde and csv write a few bytes at a time, and every write
+    // into a GzEncoder runs the compressor.
+    Gz(BufWriter<GzEncoder<File>>),
 }
 
 impl OutFile {
@@ -331,24 +335,29 @@ impl OutFile {
                 EvalError::io(path, e)
             }
         })?;
-        let w = BufWriter::with_capacity(1 << 16, file);
         Ok(if is_gz_path(path) {
-            OutFile::Gz(GzEncoder::new(w, Compression::default()))
+            OutFile::Gz(BufWriter::with_capacity(
+                1 << 16,
+                GzEncoder::new(file, Compression::fast()),
+            ))
         } else {
-            OutFile::Plain(w)
+            OutFile::Plain(BufWriter::with_capacity(1 << 16, file))
         })
     }
 
     /// Flush everything (and write the gzip trailer).
     pub(crate) fn finish(self, path: &Path) -> Result<()> {
-        let w = match self {
-            OutFile::Plain(w) => w,
-            OutFile::Gz(g) => g.finish().map_err(|e| EvalError::io(path, e))?,
+        let file = match self {
+            OutFile::Plain(w) => w
+                .into_inner()
+                .map_err(|e| EvalError::io(path, e.into_error()))?,
+            OutFile::Gz(w) => w
+                .into_inner()
+                .map_err(|e| EvalError::io(path, e.into_error()))?
+                .finish()
+                .map_err(|e| EvalError::io(path, e))?,
         };
-        w.into_inner()
-            .map_err(|e| EvalError::io(path, e.into_error()))?
-            .sync_all()
-            .map_err(|e| EvalError::io(path, e))
+        file.sync_all().map_err(|e| EvalError::io(path, e))
     }
 }
 
