@@ -142,7 +142,10 @@ pub fn load(src: &DataSource) -> std::result::Result<Dataset, CliError> {
     if is_npy(&src.data) {
         let labels = src.labels.as_ref().ok_or_else(|| CliError {
             code: 2,
-            message: format!("{} is an array: give its labels CSV with --labels", src.data.display()),
+            message: format!(
+                "{} is an array: give its labels CSV with --labels",
+                src.data.display()
+            ),
         })?;
         let mut opts = NpyOptions::new(src.npy_kind);
         opts.class_col = src.label_col.clone();
@@ -154,7 +157,9 @@ pub fn load(src: &DataSource) -> std::result::Result<Dataset, CliError> {
     } else {
         let mut opts = CsvOptions::with_label(src.label_col.clone());
         opts.group_col = src.group_col.clone();
-        io::read_csv_table(&src.data, &opts).map(Dataset::Tabular).map_err(classify)
+        io::read_csv_table(&src.data, &opts)
+            .map(Dataset::Tabular)
+            .map_err(classify)
     }
 }
 
@@ -169,7 +174,12 @@ pub fn to_tabular(d: Dataset) -> std::result::Result<TabularDataset, CliError> {
         Dataset::Images(i) => Ok(i.flatten()),
         Dataset::Sequences(s) => {
             let len = s.sequences.first().map_or(0, |q| q.nrows());
-            if let Some((i, q)) = s.sequences.iter().enumerate().find(|(_, q)| q.nrows() != len) {
+            if let Some((i, q)) = s
+                .sequences
+                .iter()
+                .enumerate()
+                .find(|(_, q)| q.nrows() != len)
+            {
                 return Err(CliError {
                     code: 2,
                     message: format!(
@@ -217,9 +227,15 @@ pub fn devices() -> CliResult {
             out.push_str(&format!("  {n:<24} {s}\n"));
         }
     };
-    section("grippers (simulated; real transports behind the `serial` feature)", reg.grippers.summaries());
+    section(
+        "grippers (simulated; real transports behind the `serial` feature)",
+        reg.grippers.summaries(),
+    );
     section("sensors", reg.sensors.summaries());
-    section("recording descriptors", reg.recording_descriptors.summaries());
+    section(
+        "recording descriptors",
+        reg.recording_descriptors.summaries(),
+    );
     section("image descriptors", reg.image_descriptors.summaries());
     section("classifiers", reg.classifiers.summaries());
     section("regressors", reg.regressors.summaries());
@@ -274,15 +290,23 @@ fn progress_bar(len: u64, msg: String) -> ProgressBar {
 /// without `force`; code 1 when a classifier fails.
 pub fn eval(req: &EvalRequest) -> CliResult {
     let reg = registry()?;
-    let mut configs: Vec<PluginConfig> = req.classifiers.iter().filter(|s| !s.is_empty()).map(PluginConfig::named).collect();
+    let mut configs: Vec<PluginConfig> = req
+        .classifiers
+        .iter()
+        .filter(|s| !s.is_empty())
+        .map(PluginConfig::named)
+        .collect();
     if let Some(path) = &req.config {
-        let text = std::fs::read_to_string(path).map_err(|e| CliError::input(EvalError::io(path, e)))?;
-        let file: ExperimentFile =
-            serde_json::from_str(&text).map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| CliError::input(EvalError::io(path, e)))?;
+        let file: ExperimentFile = serde_json::from_str(&text)
+            .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
         configs.extend(file.classifiers);
     }
     if configs.is_empty() {
-        return Err(CliError::input("no classifier given: use --classifiers or --config"));
+        return Err(CliError::input(
+            "no classifier given: use --classifiers or --config",
+        ));
     }
     // Build every classifier before reading data, so a typo fails fast.
     let classifiers = configs
@@ -300,9 +324,17 @@ pub fn eval(req: &EvalRequest) -> CliResult {
     }
     let data = to_tabular(load(&req.data)?)?;
     let splitter = if req.grouped {
-        Splitter::GroupedStratified { k: req.folds, shuffle: true, seed: req.seed }
+        Splitter::GroupedStratified {
+            k: req.folds,
+            shuffle: true,
+            seed: req.seed,
+        }
     } else {
-        Splitter::Stratified { k: req.folds, shuffle: true, seed: req.seed }
+        Splitter::Stratified {
+            k: req.folds,
+            shuffle: true,
+            seed: req.seed,
+        }
     };
     for w in splitter.warnings(&data.labels) {
         eprintln!("tactile: warning: {w}");
@@ -317,24 +349,39 @@ pub fn eval(req: &EvalRequest) -> CliResult {
     let mut plots = PlotLinks::default();
     for (name, clf) in &classifiers {
         let pb = progress_bar(folds.len() as u64, name.clone());
-        let outcome = cv::cross_validate_with_progress(clf.as_ref(), &data, &folds, &|done, _| pb.set_position(done as u64))
-            .map_err(CliError::run)?;
+        let outcome = cv::cross_validate_with_progress(clf.as_ref(), &data, &folds, &|done, _| {
+            pb.set_position(done as u64)
+        })
+        .map_err(CliError::run)?;
         pb.finish_and_clear();
         let mut res = cv::summarize(&outcome, &data.labels).map_err(CliError::run)?;
         res.name = name.clone();
         let cm_file = format!("confusion_{name}.svg");
-        report::confusion_heatmap_svg(out.join(&cm_file), &format!("{name}: confusion (row %)"), &data.labels.class_names, &res.confusion_row_percent, req.force)
-            .map_err(classify)?;
+        report::confusion_heatmap_svg(
+            out.join(&cm_file),
+            &format!("{name}: confusion (row %)"),
+            &data.labels.class_names,
+            &res.confusion_row_percent,
+            req.force,
+        )
+        .map_err(classify)?;
         plots.confusion.insert(name.clone(), cm_file);
-        let curves: Vec<(String, metrics::RocCurve)> = metrics::one_vs_rest_roc(&data.labels.y, outcome.scores.view())
-            .map_err(CliError::run)?
-            .into_iter()
-            .zip(&data.labels.class_names)
-            .filter_map(|(c, n)| c.map(|c| (n.clone(), c)))
-            .collect();
+        let curves: Vec<(String, metrics::RocCurve)> =
+            metrics::one_vs_rest_roc(&data.labels.y, outcome.scores.view())
+                .map_err(CliError::run)?
+                .into_iter()
+                .zip(&data.labels.class_names)
+                .filter_map(|(c, n)| c.map(|c| (n.clone(), c)))
+                .collect();
         if !curves.is_empty() {
             let roc_file = format!("roc_{name}.svg");
-            report::roc_curves_svg(out.join(&roc_file), &format!("{name}: one-vs-rest ROC"), &curves, req.force).map_err(classify)?;
+            report::roc_curves_svg(
+                out.join(&roc_file),
+                &format!("{name}: one-vs-rest ROC"),
+                &curves,
+                req.force,
+            )
+            .map_err(classify)?;
             plots.roc.insert(name.clone(), roc_file);
         }
         println!(
@@ -357,18 +404,36 @@ pub fn eval(req: &EvalRequest) -> CliResult {
 /// Code 2 for bad files, impossible splits or an existing output without `force`.
 pub fn export(req: &ExportRequest) -> CliResult {
     let data = to_tabular(load(&req.data)?)?;
-    let mut opts = if req.with_group { ExportOptions::default() } else { ExportOptions::for_peers() };
+    let mut opts = if req.with_group {
+        ExportOptions::default()
+    } else {
+        ExportOptions::for_peers()
+    };
     if let Some(k) = req.folds {
         let splitter = if req.grouped {
-            Splitter::GroupedStratified { k, shuffle: true, seed: req.seed }
+            Splitter::GroupedStratified {
+                k,
+                shuffle: true,
+                seed: req.seed,
+            }
         } else {
-            Splitter::Stratified { k, shuffle: true, seed: req.seed }
+            Splitter::Stratified {
+                k,
+                shuffle: true,
+                seed: req.seed,
+            }
         };
         let folds = splitter.split(&data.labels).map_err(classify)?;
         let ids = fold_ids(&folds, data.n_samples()).map_err(classify)?;
-        opts.extra_columns.push(("fold".into(), ids.iter().map(|i| i.to_string()).collect()));
+        opts.extra_columns
+            .push(("fold".into(), ids.iter().map(|i| i.to_string()).collect()));
     }
     io::write_csv_table(&req.out, &data, &opts, req.force).map_err(classify)?;
-    println!("wrote {} ({} samples × {} features)", req.out.display(), data.n_samples(), data.n_features());
+    println!(
+        "wrote {} ({} samples × {} features)",
+        req.out.display(),
+        data.n_samples(),
+        data.n_features()
+    );
     Ok(())
 }

@@ -23,5 +23,6 @@ pub fn default_registry() -> tactile_core::Result<tactile_core::Registry> {
     let mut reg = tactile_core::Registry::new();
     tactile_learn::register(&mut reg)?;
     tactile_features::register(&mut reg)?;
+    tactile_hw::register(&mut reg)?;
     Ok(reg)
 }

@@ -8,3 +8,72 @@ pub mod takktile;
 pub mod transport;
 
 pub use error::{HwError, Result};
+
+use serde::Deserialize;
+use tactile_core::{Error, Registry};
+
+/// Parameters every simulated device of the registry accepts.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct SimParams {
+    /// Seed of the simulator's noise and placement.
+    seed: u64,
+}
+
+fn sim_params(name: &str, v: &serde_json::Value) -> tactile_core::Result<SimParams> {
+    serde_json::from_value(v.clone()).map_err(|source| Error::Config {
+        kind: "device".into(),
+        name: name.into(),
+        source,
+    })
+}
+
+/// Register the simulated devices of this crate (`{"seed": N}` parameters; real transports
+/// are opened with their own constructors, since they need a port).
+///
+/// ```
+/// let mut reg = tactile_core::Registry::new();
+/// tactile_hw::register(&mut reg).unwrap();
+/// let g = reg.grippers.build(&tactile_core::PluginConfig::named("strain_gripper_sim")).unwrap();
+/// assert_eq!(g.pads().len(), 1);
+/// assert!(reg.sensors.contains("takktile_fingertip_sim"));
+/// ```
+///
+/// # Errors
+/// [`Error::DuplicatePlugin`] when a name is taken.
+pub fn register(reg: &mut Registry) -> tactile_core::Result<()> {
+    reg.grippers.register(
+        "strain_gripper_sim",
+        "paper 1: 3D-printed gripper, 4 strain gauges in a Wheatstone bridge, INA128P, 10-bit ADC (simulated)",
+        |v| {
+            let p = sim_params("strain_gripper_sim", v)?;
+            let g = strain_gripper::StrainGaugeGripperSim::new(strain_gripper::StrainGripperConfig::default(), p.seed)
+                .map_err(Error::from)?;
+            Ok(Box::new(g))
+        },
+    )?;
+    reg.grippers.register(
+        "r12_takktile_sim",
+        "paper 4: ST Robotics R-12 arm raster-scanning with a TakkTile 2x3 fingertip (simulated)",
+        |v| {
+            let p = sim_params("r12_takktile_sim", v)?;
+            let g = takktile::R12Scanner::new(
+                takktile::TakkTileSpec::paper_units(),
+                takktile::TapConfig::default(),
+                p.seed,
+            )?;
+            Ok(Box::new(g))
+        },
+    )?;
+    reg.sensors.register(
+        "takktile_fingertip_sim",
+        "paper 4: TakkTile 2x3 MPL115A2 barometric taxels under rubber (simulated)",
+        |v| {
+            let p = sim_params("takktile_fingertip_sim", v)?;
+            let s =
+                takktile::TakkTileFingertip::new(takktile::TakkTileSpec::paper_units(), p.seed)?;
+            Ok(Box::new(s))
+        },
+    )?;
+    Ok(())
+}

@@ -8,7 +8,9 @@ pub enum LearnError {
     #[error(transparent)]
     Core(#[from] tactile_core::Error),
     /// An iterative solver stopped before converging.
-    #[error("{algorithm} did not converge in {iterations} iterations; raise max_iter or loosen tol")]
+    #[error(
+        "{algorithm} did not converge in {iterations} iterations; raise max_iter or loosen tol"
+    )]
     NotConverged {
         /// The algorithm.
         algorithm: String,

@@ -76,7 +76,7 @@ pub mod paper4;
 /// Run paper `paper`'s reproduction.
 ///
 /// # Errors
-/// [`EvalError::Unsupported`]-like [`EvalError::Core`] for papers without a reproduction,
+/// [`EvalError::Core`] (`Unsupported`) for papers without a reproduction,
 /// or the reproduction's error.
 pub fn run(paper: u8, opts: &ReproduceOptions) -> Result<Summary> {
     match paper {
