@@ -72,13 +72,35 @@ impl Seg {
     #[inline]
     fn farthest(&self, pts: &[[f64; 2]], best: &mut f64) -> Option<usize> {
         let mut found = None;
-        for (k, &p) in pts.iter().enumerate() {
-            let s = self.score(p);
-            if s > *best {
-                *best = s;
-                found = Some(k);
+        let mut b = *best;
+        if self.len2 > 0.0 {
+            // the hot loop, unswitched by hand: t decides slab or endpoint distance
+            let (ax, ay, dx, dy, len2) = (self.a[0], self.a[1], self.dx, self.dy, self.len2);
+            for (k, p) in pts.iter().enumerate() {
+                let px = p[0] - ax;
+                let py = p[1] - ay;
+                let t = px * dx + py * dy;
+                let s = if t > 0.0 && t < len2 {
+                    let c = px * dy - py * dx;
+                    c * c
+                } else {
+                    self.score(*p)
+                };
+                if s > b {
+                    b = s;
+                    found = Some(k);
+                }
+            }
+        } else {
+            for (k, &p) in pts.iter().enumerate() {
+                let s = self.score(p);
+                if s > b {
+                    b = s;
+                    found = Some(k);
+                }
             }
         }
+        *best = b;
         found
     }
 
