@@ -106,13 +106,27 @@ fn knn5() -> PluginConfig {
     PluginConfig::with_params("knn", serde_json::json!({"k": 5}))
 }
 
-/// Fold sizes first (a different fold assignment shows up there), then accuracies fold by
-/// fold, with the fold number in the failure message.
-fn assert_folds(what: &str, folds: &[Fold], sizes: &[usize], ours: &[f64], sklearn: &[f64]) {
+/// The exported fold assignment, summarized: test-fold sizes and the sum of the test row
+/// indices of each fold (computed from the table's `fold` column:
+/// `[sum(i for i, v in enumerate(fold) if v == j) for j in range(10)]`).
+struct Exported {
+    sizes: [usize; 10],
+    index_sums: [usize; 10],
+}
+
+/// The fold assignment first (a changed splitter shows up there rather than as an accuracy
+/// difference), then the accuracies fold by fold, with the fold number in the failure
+/// message.
+fn assert_folds(what: &str, folds: &[Fold], exported: &Exported, ours: &[f64], sklearn: &[f64]) {
     let got_sizes: Vec<usize> = folds.iter().map(|f| f.test.len()).collect();
     assert_eq!(
-        got_sizes, sizes,
+        got_sizes, exported.sizes,
         "{what}: fold sizes differ from the exported table"
+    );
+    let got_sums: Vec<usize> = folds.iter().map(|f| f.test.iter().sum()).collect();
+    assert_eq!(
+        got_sums, exported.index_sums,
+        "{what}: the folds differ from the exported table (test-index sums)"
     );
     assert_eq!(ours.len(), sklearn.len(), "{what}: number of folds");
     for (j, (o, s)) in ours.iter().zip(sklearn).enumerate() {
@@ -156,13 +170,19 @@ fn export_tables_for_peer() {
 
 // /tmp/peers/bin/python tools/peer_folds.py --csv /tmp/golden/icub_stratified.csv
 //   sklearn 1.9.1, numpy 2.4.6; 203 samples × 69 features (9 encoders + 60 taxels), 10 classes
-const ICUB_STRATIFIED_SIZES: [usize; 10] = [21, 21, 21, 20, 20, 20, 20, 20, 20, 20];
+const ICUB_STRATIFIED: Exported = Exported {
+    sizes: [21, 21, 21, 20, 20, 20, 20, 20, 20, 20],
+    index_sums: [2042, 2230, 2154, 1997, 1980, 2030, 1998, 2039, 1998, 2035],
+};
 const ICUB_STRATIFIED_GNB_HITS: [usize; 10] = [18, 19, 18, 18, 18, 14, 18, 17, 16, 16];
 // kNN(5) after StandardScaler: every fold 100 % (fold_hits == fold sizes)
 
 // /tmp/peers/bin/python tools/peer_folds.py --csv /tmp/golden/icub_grouped.csv
 //   (every grasp is its own group `object_trial`, so this exercises the grouped splitter)
-const ICUB_GROUPED_SIZES: [usize; 10] = [20, 20, 20, 21, 21, 20, 20, 20, 21, 20];
+const ICUB_GROUPED: Exported = Exported {
+    sizes: [20, 20, 20, 21, 21, 20, 20, 20, 21, 20],
+    index_sums: [2035, 1978, 1996, 2160, 2216, 2035, 1993, 2040, 2058, 1992],
+};
 const ICUB_GROUPED_GNB_HITS: [usize; 10] = [17, 17, 17, 20, 18, 16, 19, 16, 16, 14];
 
 /// scikit-learn's per-fold accuracy `hits / size`, computed the way it prints it.
@@ -181,12 +201,13 @@ fn icub_stratified_gnb_and_knn_match_sklearn_fold_by_fold() {
     let data = icub_final_frames();
     assert_eq!((data.n_samples(), data.n_features()), (203, 69));
     let folds = stratified().split(&data.labels).unwrap();
-    let sizes = ICUB_STRATIFIED_SIZES;
+    let ex = &ICUB_STRATIFIED;
+    let sizes = ex.sizes;
     let gnb_acc = our_fold_accuracy(&gnb(), &data, &folds);
     assert_folds(
         "icub stratified gnb",
         &folds,
-        &sizes,
+        ex,
         &gnb_acc,
         &ratios(&ICUB_STRATIFIED_GNB_HITS, &sizes),
     );
@@ -194,7 +215,7 @@ fn icub_stratified_gnb_and_knn_match_sklearn_fold_by_fold() {
     assert_folds(
         "icub stratified knn",
         &folds,
-        &sizes,
+        ex,
         &knn_acc,
         &ratios(&sizes, &sizes),
     );
@@ -207,12 +228,13 @@ fn icub_grouped_gnb_and_knn_match_sklearn_fold_by_fold() {
     }
     let data = icub_final_frames();
     let folds = grouped().split(&data.labels).unwrap();
-    let sizes = ICUB_GROUPED_SIZES;
+    let ex = &ICUB_GROUPED;
+    let sizes = ex.sizes;
     let gnb_acc = our_fold_accuracy(&gnb(), &data, &folds);
     assert_folds(
         "icub grouped gnb",
         &folds,
-        &sizes,
+        ex,
         &gnb_acc,
         &ratios(&ICUB_GROUPED_GNB_HITS, &sizes),
     );
@@ -220,7 +242,7 @@ fn icub_grouped_gnb_and_knn_match_sklearn_fold_by_fold() {
     assert_folds(
         "icub grouped knn",
         &folds,
-        &sizes,
+        ex,
         &knn_acc,
         &ratios(&sizes, &sizes),
     );
@@ -234,7 +256,12 @@ fn icub_grouped_gnb_and_knn_match_sklearn_fold_by_fold() {
 //     0.3545…, 0.2636…, 0.3727…, 0.3727…], accuracy 0.3427
 //   knn fold_accuracy [0.4545…, 0.5, 0.5272…, 0.5090…, 0.4818…, 0.4909…, 0.5181…,
 //     0.5090…, 0.5181…, 0.4454…], accuracy 0.4955
-const TAISLAB_SIZES: [usize; 10] = [110; 10];
+const TAISLAB: Exported = Exported {
+    sizes: [110; 10],
+    index_sums: [
+        60108, 60346, 60476, 60576, 60425, 60719, 60470, 60517, 60609, 60204,
+    ],
+};
 const TAISLAB_GNB_HITS: [usize; 10] = [41, 37, 40, 37, 37, 35, 39, 29, 41, 41];
 const TAISLAB_KNN_HITS: [usize; 10] = [50, 55, 58, 56, 53, 54, 57, 56, 57, 49];
 
@@ -250,14 +277,16 @@ fn taislab_stratified_gnb_matches_sklearn_fold_by_fold() {
     assert_folds(
         "taislab gnb",
         &folds,
-        &TAISLAB_SIZES,
+        &TAISLAB,
         &gnb_acc,
-        &ratios(&TAISLAB_GNB_HITS, &TAISLAB_SIZES),
+        &ratios(&TAISLAB_GNB_HITS, &TAISLAB.sizes),
     );
 }
 
-/// About 9 s at the test profile's opt-level 1 (10 folds × 110 queries × 990 rows × 1400
-/// pixels), too slow for the default suite; about 1 s in release:
+/// Ignored because it is slow: 10 folds × 110 queries × 990 rows × 1400 pixels of
+/// brute-force distances take about 7–9 s on the shared 2-core machine, both at the test
+/// profile's opt-level 1 and in release (scikit-learn: about 0.9 s, one thread), which is
+/// too much for the default suite. Run it with
 /// `cargo test --release -p tactile-eval --test golden_peer_folds -- --ignored taislab`.
 #[test]
 #[ignore = "slow at opt-level 1; run with --release -- --ignored"]
@@ -271,8 +300,8 @@ fn taislab_stratified_knn_matches_sklearn_fold_by_fold() {
     assert_folds(
         "taislab knn",
         &folds,
-        &TAISLAB_SIZES,
+        &TAISLAB,
         &knn_acc,
-        &ratios(&TAISLAB_KNN_HITS, &TAISLAB_SIZES),
+        &ratios(&TAISLAB_KNN_HITS, &TAISLAB.sizes),
     );
 }
