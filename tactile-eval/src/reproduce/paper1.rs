@@ -507,21 +507,34 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
             },
         },
     ];
+    // The three protocols are independent and deterministic: run them on two threads
+    // (the grouped one, the slowest, alone), then collect in protocol order.
+    let run_one = |p: &Protocol| -> Result<(ExperimentResults, String, Vec<PathBuf>)> {
+        let mut f = Vec::new();
+        let (res, md) = run_protocol(p, &entries, &reg, &dir, opts.force, refs.as_ref(), &mut f)?;
+        Ok((res, md, f))
+    };
+    let outcomes: Vec<Result<(ExperimentResults, String, Vec<PathBuf>)>> =
+        std::thread::scope(|s| {
+            let grouped = s.spawn(|| run_one(&protocols[1]));
+            let first = run_one(&protocols[0]);
+            let third = run_one(&protocols[2]);
+            let second = grouped.join().unwrap_or_else(|_| {
+                Err(EvalError::Core(tactile_core::Error::unsupported(
+                    "the grouped protocol's thread panicked",
+                    "paper 1 reproduction",
+                )))
+            });
+            vec![first, second, third]
+        });
     let mut experiments = Vec::new();
     let mut sections = Vec::new();
-    for p in &protocols {
-        let (mut res, md) = run_protocol(
-            p,
-            &entries,
-            &reg,
-            &dir,
-            opts.force,
-            refs.as_ref(),
-            &mut files,
-        )?;
+    for (p, o) in protocols.iter().zip(outcomes) {
+        let (mut res, md, f) = o?;
         if p.key == "paper" {
             res.reference = reference.as_ref().ok().cloned();
         }
+        files.extend(f);
         experiments.push(res);
         sections.push(md);
     }
