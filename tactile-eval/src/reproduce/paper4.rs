@@ -399,10 +399,22 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
     // fine scan of the square and the circle, RBF SVM
     let fine_cfg = ScanConfig::fine();
     let mut fine = Vec::new();
-    for kind in [ObjectKind::Square, ObjectKind::Circle] {
+    for kind in ObjectKind::ALL {
         let scans = simulate_scans(&[kind], 2, &fine_cfg, &spec, opts.seed ^ 0xF1)?;
-        let (res, _) = pixel_runs(&reg, kind, &scans[0], &scans[1], Some("svm_rbf"))?;
+        let (res, predicted) = pixel_runs(&reg, kind, &scans[0], &scans[1], Some("svm_rbf"))?;
         fine.extend(res);
+        let rule =
+            ThresholdRule::from_scan(&scans[0].scan, &BaselineParams::default()).map_err(feat)?;
+        let rule_mask = rule.label_scan(&scans[1].scan).map_err(feat)?;
+        let run = ObjectRun {
+            kind,
+            test: scans[1].clone(),
+            predicted,
+        };
+        shape_results.extend(shape_runs(&run, &rule_mask).into_iter().map(|mut r| {
+            r.source = format!("{} (fine)", r.source);
+            r
+        }));
     }
 
     // ---- tables
@@ -468,11 +480,11 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         let _ = writeln!(md_table, "| {name} | {} |", cells.join(" | "));
     }
     let mut shapes_md = String::from(
-        "| object | pixel map | T = 3 | T = 5 | T = 10 | T = 20 | T = 30 |\n|---|---|---|---|---|---|---|\n",
+        "| object | pixel map (scan) | T = 3 | T = 5 | T = 10 | T = 20 | T = 30 |\n|---|---|---|---|---|---|---|\n",
     );
     let mut shapes_txt = String::new();
     for kind in ObjectKind::ALL {
-        for source in ["svm_rbf", "labels"] {
+        for source in ["svm_rbf", "labels", "svm_rbf (fine)", "labels (fine)"] {
             let row: Vec<String> = T_VALUES
                 .iter()
                 .map(|t| {
@@ -522,22 +534,25 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
             pf.map_or("—".into(), |p| format!("{p:.2}"))
         );
     }
-    let correct_t20 = shape_results
-        .iter()
-        .filter(|s| s.source == "svm_rbf" && s.t_percent == 20.0 && s.correct)
-        .count();
-    let correct_any: usize = T_VALUES
-        .iter()
-        .map(|t| {
-            shape_results
-                .iter()
-                .filter(|s| s.source == "svm_rbf" && s.t_percent == *t && s.correct)
-                .count()
-        })
-        .max()
-        .unwrap_or(0);
+    let count = |source: &str, t: f64| {
+        shape_results
+            .iter()
+            .filter(|s| s.source == source && s.t_percent == t && s.correct)
+            .count()
+    };
+    let best_over_t = |source: &str| {
+        T_VALUES
+            .iter()
+            .map(|&t| count(source, t))
+            .max()
+            .unwrap_or(0)
+    };
     let paragraph = format!(
-        "Pixel accuracies come from one training scan and one (square: three) test scans per object with fresh placement and orientation on the simulated TakkTile + R-12; labels follow the paper's every-taxel-above-threshold rule with thresholds estimated from the training scan's air readings. The paper's table is one physical experiment with its own thresholds, so only the ranking and the size of the differences are comparable. The shape estimator recognises {correct_t20} of 4 objects at the paper's T = 20 and at most {correct_any} of 4 over the T values tried, from the RBF SVM's pixel maps; the estimator's own default is T = 5 (tactile-features README explains why). Nothing in the simulator or the estimator was tuned to these numbers."
+        "Pixel accuracies come from one training scan and one (square: three) test scans per object with fresh placement and orientation on the simulated TakkTile + R-12; labels follow the paper's every-taxel-above-threshold rule with thresholds estimated from the training scan's air readings and applied to both scans. Because the label is then a deterministic function of the six readings and the simulated sensor does not drift between scans, every classifier that can learn six thresholds is close to 100 %: the paper's lower numbers include effects the simulator does not model (baseline drift between sessions, sensor deformation, its own threshold choice), so only the ranking is comparable. The every-taxel rule marks a pixel as object only when the whole fingertip rests on the object, so the labelled region is the object eroded by the fingertip footprint (the 4 cm square shrinks to roughly 2.5 cm, the 2 cm-sided pentagon to a few pixels) and at 3 × 5 mm pixels few outline points remain. From the RBF SVM's pixel maps the shape estimator recognises {} of 4 objects at the paper's T = 20 and at most {} of 4 over the T values tried on the coarse scan; on the fine 2 × 2 mm scan {} of 4 at T = 20 and at most {} of 4. Taken literally (ε = T/100 of the outline length), T = 20 collapses a convex outline to two points, which is why the estimator's own default is T = 5 (see the tactile-features README). Nothing in the simulator or the estimator was tuned to these numbers.",
+        count("svm_rbf", 20.0),
+        best_over_t("svm_rbf"),
+        count("svm_rbf (fine)", 20.0),
+        best_over_t("svm_rbf (fine)"),
     );
 
     let mut text = String::new();
