@@ -260,7 +260,16 @@ pub fn reproduce(papers: &[u8], opts: &ReproduceOptions) -> CliResult {
         match reproduce::status(p) {
             Err(why) => println!("paper {p}: skipped — {why}"),
             Ok(()) => {
-                let summary = reproduce::run(p, opts).map_err(classify)?;
+                let spinner = ProgressBar::new_spinner();
+                spinner.set_style(
+                    ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+                        .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+                );
+                spinner.set_message(format!("reproducing paper {p}"));
+                spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+                let result = reproduce::run(p, opts);
+                spinner.finish_and_clear();
+                let summary = result.map_err(classify)?;
                 println!("{}", summary.text);
                 for f in &summary.files {
                     println!("  wrote {}", f.display());

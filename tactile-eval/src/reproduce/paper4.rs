@@ -348,22 +348,26 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         let scans = simulate_scans(&[kind], n, &coarse, &spec, opts.seed)?;
         // train on scan 0; test on scan 1 (and, for the square, also on scans 2 and 3: the
         // accuracy reported is over all its test scans pooled)
-        let mut per_clf: BTreeMap<String, (usize, usize, f64, Option<String>, usize)> =
-            BTreeMap::new();
+        // per classifier: confusion pooled over the test scans, seconds, first error, object pixels
+        type Pooled = (Vec<Vec<usize>>, f64, Option<String>, usize);
+        let mut per_clf: BTreeMap<String, Pooled> = BTreeMap::new();
         let mut first_run = None;
         for test in &scans[1..] {
             let (res, predicted) = pixel_runs(&reg, kind, &scans[0], test, None)?;
             for r in res {
                 let e = per_clf
                     .entry(r.classifier.clone())
-                    .or_insert((0, 0, 0.0, None, 0));
+                    .or_insert_with(|| (vec![vec![0; 2]; 2], 0.0, None, 0));
                 if let Some(cm) = &r.confusion {
-                    e.0 += cm[0][0] + cm[1][1];
-                    e.1 += cm.iter().flatten().sum::<usize>();
+                    for (acc, row) in e.0.iter_mut().zip(cm) {
+                        for (a, v) in acc.iter_mut().zip(row) {
+                            *a += v;
+                        }
+                    }
                 }
-                e.2 += r.seconds;
-                e.3 = e.3.take().or(r.error.clone());
-                e.4 += r.object_pixels;
+                e.1 += r.seconds;
+                e.2 = e.2.take().or(r.error.clone());
+                e.3 += r.object_pixels;
             }
             if first_run.is_none() {
                 first_run = Some(ObjectRun {
@@ -373,12 +377,14 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
                 });
             }
         }
-        for (clf, (hits, total, secs, err, obj)) in per_clf {
+        for (clf, (cm, secs, err, obj)) in per_clf {
+            let total: usize = cm.iter().flatten().sum();
+            let hits = cm[0][0] + cm[1][1];
             pixel_results.push(PixelResult {
                 shape: ref_shape(kind).into(),
                 classifier: clf,
-                accuracy: (total > 0).then(|| hits as f64 / total as f64),
-                confusion: None,
+                accuracy: (err.is_none() && total > 0).then(|| hits as f64 / total as f64),
+                confusion: (err.is_none() && total > 0).then_some(cm),
                 seconds: secs,
                 error: err,
                 object_pixels: obj,
@@ -584,6 +590,27 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         md,
         "## Table 2: pixel accuracy (%), ours \\| paper\n\n{md_table}"
     );
+    let _ = writeln!(
+        md,
+        "## RBF SVM confusion matrices (cf. Figures 10–13; pixels, rows = true class)\n"
+    );
+    for kind in ObjectKind::ALL {
+        if let Some(cm) = pixel_results
+            .iter()
+            .find(|r| r.classifier == "svm_rbf" && r.shape == ref_shape(kind))
+            .and_then(|r| r.confusion.as_ref())
+        {
+            let _ = writeln!(
+                md,
+                "**{}**\n\n| true \\ predicted | background | object |\n|---|---:|---:|\n| background | {} | {} |\n| object | {} | {} |\n",
+                ref_shape(kind),
+                cm[0][0],
+                cm[0][1],
+                cm[1][0],
+                cm[1][1]
+            );
+        }
+    }
     let _ = writeln!(
         md,
         "## Recognised shapes per T (✓ = correct)\n\n{shapes_md}"
