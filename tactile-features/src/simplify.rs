@@ -71,27 +71,11 @@ impl Seg {
     /// point in `pts` (the first on ties), if any.
     #[inline]
     fn farthest(&self, pts: &[[f64; 2]], best: &mut f64) -> Option<usize> {
-        let mut found = None;
-        let mut b = *best;
         if self.len2 > 0.0 {
-            // the hot loop, unswitched by hand: t decides slab or endpoint distance
-            let (ax, ay, dx, dy, len2) = (self.a[0], self.a[1], self.dx, self.dy, self.len2);
-            for (k, p) in pts.iter().enumerate() {
-                let px = p[0] - ax;
-                let py = p[1] - ay;
-                let t = px * dx + py * dy;
-                let s = if t > 0.0 && t < len2 {
-                    let c = px * dy - py * dx;
-                    c * c
-                } else {
-                    self.score(*p)
-                };
-                if s > b {
-                    b = s;
-                    found = Some(k);
-                }
-            }
+            self.farthest_long(pts, best)
         } else {
+            let mut found = None;
+            let mut b = *best;
             for (k, &p) in pts.iter().enumerate() {
                 let s = self.score(p);
                 if s > b {
@@ -99,9 +83,27 @@ impl Seg {
                     found = Some(k);
                 }
             }
+            *best = b;
+            found
         }
-        *best = b;
-        found
+    }
+
+    /// [`Seg::farthest`] for L > 0: the slab distance unless the point projects outside
+    /// the segment (rare), then [`Seg::score`]; the same value as `score`.
+    #[inline]
+    fn farthest_long(&self, pts: &[[f64; 2]], best: &mut f64) -> Option<usize> {
+        let (ax, ay, dx, dy, len2) = (self.a[0], self.a[1], self.dx, self.dy, self.len2);
+        argmax_above(pts, best, |p| {
+            let px = p[0] - ax;
+            let py = p[1] - ay;
+            let t = px * dx + py * dy;
+            if t > 0.0 && t < len2 {
+                let c = px * dy - py * dx;
+                c * c
+            } else {
+                self.score(p)
+            }
+        })
     }
 
     /// True when every point of `pts` scores within `limit` (early exit; NaN is outside).
@@ -110,15 +112,64 @@ impl Seg {
     }
 }
 
+/// Raise `best` to the highest `score` in `pts` above it and return the offset of that
+/// point (the first on ties), if any; a NaN score never wins.
+///
+/// Two running maxima, over the even and over the odd offsets (each keeping its first
+/// maximum by a strict `>`), so consecutive points do not wait on each other's compare;
+/// they are merged by the higher score and then the lower offset, which is exactly the
+/// sequential "first strict maximum".
+#[inline(always)]
+fn argmax_above(
+    pts: &[[f64; 2]],
+    best: &mut f64,
+    score: impl Fn([f64; 2]) -> f64,
+) -> Option<usize> {
+    let init = *best;
+    let (mut b0, mut b1) = (init, init);
+    let (mut f0, mut f1) = (usize::MAX, usize::MAX);
+    let pairs = pts.chunks_exact(2);
+    let tail = pairs.remainder();
+    for (k, pair) in pairs.enumerate() {
+        let s0 = score(pair[0]);
+        let s1 = score(pair[1]);
+        if s0 > b0 {
+            b0 = s0;
+            f0 = 2 * k;
+        }
+        if s1 > b1 {
+            b1 = s1;
+            f1 = 2 * k + 1;
+        }
+    }
+    let (mut b, mut found) = match (f0 != usize::MAX, f1 != usize::MAX) {
+        (false, false) => (init, None),
+        (true, false) => (b0, Some(f0)),
+        (false, true) => (b1, Some(f1)),
+        (true, true) if b1 > b0 || (b1 == b0 && f1 < f0) => (b1, Some(f1)),
+        (true, true) => (b0, Some(f0)),
+    };
+    if let Some(&p) = tail.first() {
+        let s = score(p);
+        if s > b {
+            b = s;
+            found = Some(pts.len() - 1);
+        }
+    }
+    *best = b;
+    found
+}
+
 /// Run DP on the virtual index range `lo..=hi` of `points` (virtual index v is point
-/// `v % n`, so a range may wrap once past the end of a ring), marking kept interior points
-/// in `keep` (endpoints are the caller's business). Iterative with an explicit stack.
+/// `v % n`, so a range may wrap once past the end of a ring), pushing the virtual indices
+/// of the kept interior points onto `kept` in no particular order (endpoints are the
+/// caller's business; each index at most once). Iterative with an explicit stack.
 fn dp_mark(
     points: &[[f64; 2]],
     lo: usize,
     hi: usize,
     eps2: f64,
-    keep: &mut [bool],
+    kept: &mut Vec<usize>,
     stack: &mut Vec<(usize, usize)>,
 ) {
     let n = points.len();
@@ -143,7 +194,7 @@ fn dp_mark(
                 .or(first)
         };
         if let Some(best) = found {
-            keep[best % n] = true;
+            kept.push(best);
             if best > s + 1 {
                 stack.push((s, best));
             }
@@ -188,15 +239,11 @@ pub fn douglas_peucker(points: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
     if n < 3 || epsilon.is_nan() || epsilon <= 0.0 {
         return (0..n).collect();
     }
-    let mut keep = vec![false; n];
-    keep[0] = true;
-    keep[n - 1] = true;
+    let mut kept = vec![0, n - 1];
     let mut stack = Vec::with_capacity(64);
-    dp_mark(points, 0, n - 1, epsilon * epsilon, &mut keep, &mut stack);
-    keep.iter()
-        .enumerate()
-        .filter_map(|(i, &k)| k.then_some(i))
-        .collect()
+    dp_mark(points, 0, n - 1, epsilon * epsilon, &mut kept, &mut stack);
+    kept.sort_unstable();
+    kept
 }
 
 /// Douglas–Peucker simplification of a closed ring (the OpenCV-like variant); returns the
@@ -247,17 +294,12 @@ pub fn douglas_peucker_closed(ring: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
         return (0..n).collect();
     }
     let far_from = |o: usize| -> (usize, f64) {
-        let mut best = o;
-        let mut best_d2 = 0.0;
         let p = ring[o];
-        for (i, q) in ring.iter().enumerate() {
-            let d2 = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-            if d2 > best_d2 {
-                best_d2 = d2;
-                best = i;
-            }
-        }
-        (best, best_d2)
+        let mut best_d2 = 0.0;
+        let best = argmax_above(ring, &mut best_d2, |q| {
+            (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)
+        });
+        (best.unwrap_or(o), best_d2)
     };
     let (a, d0) = far_from(0);
     if d0 == 0.0 || d0.is_nan() {
@@ -266,25 +308,17 @@ pub fn douglas_peucker_closed(ring: &[[f64; 2]], epsilon: f64) -> Vec<usize> {
     let (b, _) = far_from(a);
     // virtual indices: arc a -> b, then arc b -> a + n (wrapping once)
     let bv = if b > a { b } else { b + n };
-    let mut keep = vec![false; n];
-    keep[a] = true;
-    keep[b] = true;
     let eps2 = epsilon * epsilon;
+    let mut kept = vec![a, bv];
     let mut stack = Vec::with_capacity(64);
-    dp_mark(ring, a, bv, eps2, &mut keep, &mut stack);
-    dp_mark(ring, bv, a + n, eps2, &mut keep, &mut stack);
-    // kept indices in ring order starting at `a`
-    let mut kept: Vec<usize> = keep[a..]
-        .iter()
-        .enumerate()
-        .filter_map(|(i, &k)| k.then_some(a + i))
-        .chain(
-            keep[..a]
-                .iter()
-                .enumerate()
-                .filter_map(|(i, &k)| k.then_some(i)),
-        )
-        .collect();
+    dp_mark(ring, a, bv, eps2, &mut kept, &mut stack);
+    dp_mark(ring, bv, a + n, eps2, &mut kept, &mut stack);
+    // kept indices in ring order starting at `a`: sort the virtual indices a..a + n, then
+    // fold them back into the ring
+    kept.sort_unstable();
+    for v in &mut kept {
+        *v %= n;
+    }
     prune_ring(ring, &mut kept, eps2);
     let mut out = kept;
     out.sort_unstable();
@@ -366,6 +400,43 @@ mod tests {
         assert_eq!(douglas_peucker(&three, 10.0), vec![0, 2]);
         assert!(douglas_peucker_closed(&[], 1.0).is_empty());
         assert_eq!(douglas_peucker_closed(&three, 0.0), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn two_lane_argmax_is_the_first_strict_maximum() {
+        // the x coordinate is the score; NaN never wins, ties go to the lower offset
+        let naive = |xs: &[f64], init: f64| {
+            let mut b = init;
+            let mut f = None;
+            for (k, &x) in xs.iter().enumerate() {
+                if x > b {
+                    b = x;
+                    f = Some(k);
+                }
+            }
+            (f, b)
+        };
+        let nan = f64::NAN;
+        let cases: [&[f64]; 10] = [
+            &[],
+            &[1.0],
+            &[nan],
+            &[1.0, 3.0, 3.0, 2.0],
+            &[1.0, 2.0, 3.0, 3.0, 0.0],
+            &[3.0, 1.0, 2.0, 3.0],
+            &[1.0, 2.0, 1.0, 2.0, 2.0],
+            &[nan, 0.5, nan, 0.7, 0.7],
+            &[0.1, 0.2, 0.3, 0.4, 0.4, 0.4, 0.5],
+            &[5.0, 5.0, 5.0, 5.0, 5.0],
+        ];
+        for xs in cases {
+            let pts: Vec<[f64; 2]> = xs.iter().map(|&x| [x, 0.0]).collect();
+            for init in [0.0, 0.45, 2.0, 5.0] {
+                let mut b = init;
+                let f = argmax_above(&pts, &mut b, |p| p[0]);
+                assert_eq!((f, b), naive(xs, init), "{xs:?} above {init}");
+            }
+        }
     }
 
     #[test]
