@@ -10,6 +10,7 @@ pub mod mlp;
 pub mod naive_bayes;
 pub mod preprocessing;
 pub mod svm;
+pub mod synthetic;
 
 pub use decision_tree::{Criterion, DecisionTree, DecisionTreeModel, DecisionTreeParams, Pruning};
 pub use error::{LearnError, Result};

@@ -627,7 +627,7 @@ mod tests {
 
     #[test]
     fn synthetic_ten_classes_like_scikit_learn() {
-        // The synthetic 400 × 40, 10-class data (`svm::testdata::make_synthetic`, dumped by
+        // The synthetic 400 × 40, 10-class data (`synthetic::make_synthetic`, dumped by
         // `SVM_MLP_DUMP_CSV=synth.csv cargo bench --bench svm_mlp`), train rows 0..300,
         // test rows 300..400. scikit-learn 1.9.1, five seeds:
         //
@@ -638,7 +638,7 @@ mod tests {
         //
         // Initialisations differ from scikit-learn's, so compare within a few points.
         use crate::preprocessing::StandardScaler;
-        let (x, y) = crate::svm::testdata::make_synthetic(400, 40, 10, 0);
+        let (x, y) = crate::synthetic::make_synthetic(400, 40, 10, 0);
         let (xtr, xte) = x.view().split_at(Axis(0), 300);
         let scaler = StandardScaler::fit(xtr).unwrap();
         let (ztr, zte) = (

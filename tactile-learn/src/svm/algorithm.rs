@@ -678,7 +678,7 @@ mod tests {
         }
     }
 
-    // --- goldens on the synthetic 400 × 40, 10-class data (`testdata::make_synthetic`,
+    // --- goldens on the synthetic 400 × 40, 10-class data (`synthetic::make_synthetic`,
     // dumped by `SVM_MLP_DUMP_CSV=synth.csv cargo bench --bench svm_mlp`), scikit-learn 1.9.1:
     //
     // d = np.loadtxt("synth.csv", delimiter=",", skiprows=1); X, y = d[:, :-1], d[:, -1].astype(int)
@@ -702,7 +702,7 @@ mod tests {
     #[test]
     fn golden_synthetic_ten_classes() {
         use crate::preprocessing::StandardScaler;
-        let (x, y) = super::super::testdata::make_synthetic(400, 40, 10, 0);
+        let (x, y) = crate::synthetic::make_synthetic(400, 40, 10, 0);
         let (xtr, xte) = x.view().split_at(Axis(0), 300);
         let scaler = StandardScaler::fit(xtr).unwrap();
         let (ztr, zte) = (

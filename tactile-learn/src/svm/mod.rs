@@ -35,8 +35,6 @@ mod algorithm;
 mod hyperparams;
 mod kernel;
 mod smo;
-#[cfg(test)]
-pub(crate) mod testdata;
 
 pub use algorithm::FittedSvm;
 pub use hyperparams::{Svm, SvmParams};

@@ -1,6 +1,7 @@
-//! Test data shared by the SVM and MLP tests: the peer's `make_synthetic` recipe
-//! (`p1_classifiers_cv.py`), generated with our own seeded RNG — the same function as in
-//! `benches/svm_mlp.rs`, whose `SVM_MLP_DUMP_CSV` dump fed the scikit-learn goldens.
+//! Synthetic classification data of the scikit-learn peers' recipe, for tests, goldens and
+//! benches: `make_synthetic` of `../shared/peers/p1_classifiers_cv.py`, generated with our
+//! own seeded RNG (so the numbers are ours, not numpy's; `benches/svm_mlp.rs` can dump them
+//! with `SVM_MLP_DUMP_CSV` for the peer to run on exactly the same rows).
 
 use ndarray::{Array2, Axis};
 use rand::SeedableRng;
@@ -8,13 +9,21 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-/// `make_synthetic(n, d, classes, seed, sep=0.7, noise=1.0)` of the peer.
-pub(crate) fn make_synthetic(
-    n: usize,
-    d: usize,
-    classes: usize,
-    seed: u64,
-) -> (Array2<f64>, Vec<usize>) {
+/// `make_synthetic(n, d, classes, seed, sep=0.7, noise=1.0)` of the peer: every class adds
+/// its own offset `0.7·N(0, 1)` per feature to a shared smooth "pressure response" (4 blocks
+/// of increasing levels when `d` is a multiple of 4), samples add `N(0, 1)`; balanced
+/// classes (`n / classes` each), shuffled. Deterministic in `seed`.
+///
+/// ```
+/// let (x, y) = tactile_learn::synthetic::make_synthetic(40, 8, 4, 0);
+/// assert_eq!(x.dim(), (40, 8));
+/// assert_eq!(y.iter().filter(|&&c| c == 3).count(), 10);
+/// assert_eq!(tactile_learn::synthetic::make_synthetic(40, 8, 4, 0).0, x);
+/// ```
+///
+/// # Panics
+/// When `classes` is 0.
+pub fn make_synthetic(n: usize, d: usize, classes: usize, seed: u64) -> (Array2<f64>, Vec<usize>) {
     let (sep, noise) = (0.7, 1.0);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let normal = Normal::new(0.0, 1.0).unwrap();
