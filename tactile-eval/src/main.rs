@@ -13,7 +13,12 @@ use tactile_eval::cli;
 
 /// Robotic tactile object recognition: devices, paper reproductions, evaluation.
 #[derive(Debug, Parser)]
-#[command(name = "tactile", version, about, long_about = None)]
+#[command(
+    name = "tactile",
+    version,
+    about = "Robotic tactile object recognition: devices, paper reproductions, evaluation",
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
