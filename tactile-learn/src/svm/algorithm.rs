@@ -54,8 +54,11 @@ impl Svm {
                 by_class[c].push(i);
             }
         }
+        // With several class pairs the full Gram matrix is computed once and shared by
+        // every pair. A single pair (two classes) needs only the rows SMO touches — about
+        // the support vectors on easy problems — so there the row cache is cheaper.
         let full_bytes = 8.0 * (n as f64) * (n as f64);
-        let gram = (full_bytes <= p.cache_mb * 1e6).then(|| kernel.matrix(x, x));
+        let gram = (k > 2 && full_bytes <= p.cache_mb * 1e6).then(|| kernel.matrix(x, x));
 
         let n_pairs = k * (k - 1) / 2;
         let mut pair_alpha: Vec<(Vec<usize>, Vec<f64>)> = Vec::with_capacity(n_pairs);
