@@ -12,7 +12,7 @@ use crate::io::{self, CsvOptions, Dataset, ExportOptions, NpyKind, NpyOptions};
 use crate::report::{self, ExperimentResults, PlotLinks};
 use crate::reproduce::{self, ReproduceOptions};
 use crate::split::{Splitter, fold_ids};
-use crate::{EvalError, cv, metrics};
+use crate::{EvalError, cv};
 
 /// A failed command: exit code and a one-line message.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -365,34 +365,17 @@ pub fn eval(req: &EvalRequest) -> CliResult {
         pb.finish_and_clear();
         let mut res = cv::summarize(&outcome, &data.labels).map_err(CliError::run)?;
         res.name = name.clone();
-        let cm_file = format!("confusion_{name}.svg");
-        report::confusion_heatmap_svg(
-            out.join(&cm_file),
-            &format!("{name}: confusion (row %)"),
-            &data.labels.class_names,
-            &res.confusion_row_percent,
+        report::classifier_plots(
+            out,
+            "",
+            "",
+            &res,
+            &data.labels,
+            outcome.scores.view(),
+            &mut plots,
             req.force,
         )
         .map_err(classify)?;
-        plots.confusion.insert(name.clone(), cm_file);
-        let curves: Vec<(String, metrics::RocCurve)> =
-            metrics::one_vs_rest_roc(&data.labels.y, outcome.scores.view())
-                .map_err(CliError::run)?
-                .into_iter()
-                .zip(&data.labels.class_names)
-                .filter_map(|(c, n)| c.map(|c| (n.clone(), c)))
-                .collect();
-        if !curves.is_empty() {
-            let roc_file = format!("roc_{name}.svg");
-            report::roc_curves_svg(
-                out.join(&roc_file),
-                &format!("{name}: one-vs-rest ROC"),
-                &curves,
-                req.force,
-            )
-            .map_err(classify)?;
-            plots.roc.insert(name.clone(), roc_file);
-        }
         println!(
             "{name:<16} accuracy {:.4}  (fold mean {:.4} ± {:.4})  {:.3} s",
             res.accuracy, res.fold_accuracy_mean, res.fold_accuracy_std, outcome.wall_seconds

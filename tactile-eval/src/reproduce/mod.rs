@@ -59,6 +59,23 @@ pub fn ensure_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| EvalError::io(dir, e))
 }
 
+/// The output folder `out_dir/<paper>/` (created) and its `results.json` and `report.md`
+/// paths, after checking neither exists unless `force`: a reproduction fails before doing
+/// any work rather than after.
+///
+/// # Errors
+/// [`EvalError::WouldOverwrite`], [`EvalError::Io`].
+pub fn prepare_output(opts: &ReproduceOptions, paper: &str) -> Result<(PathBuf, PathBuf, PathBuf)> {
+    let dir = opts.out_dir.join(paper);
+    let json = dir.join("results.json");
+    let md = dir.join("report.md");
+    if let Some(p) = [&json, &md].into_iter().find(|p| p.exists() && !opts.force) {
+        return Err(EvalError::WouldOverwrite { path: p.clone() });
+    }
+    ensure_dir(&dir)?;
+    Ok((dir, json, md))
+}
+
 /// Papers that have a reproduction in this version, and for the others why not.
 pub fn status(paper: u8) -> std::result::Result<(), &'static str> {
     match paper {

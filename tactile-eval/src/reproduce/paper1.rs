@@ -32,13 +32,13 @@ use tactile_hw::strain_gripper::{
     PAPER1_CLASSES, StrainGripperConfig, acquire_dataset, paper1_catalog,
 };
 
-use super::{ReproduceOptions, Summary, ensure_dir, load_reference};
+use super::{ReproduceOptions, Summary, load_reference, prepare_output};
 use crate::report::{
     self, ClassifierResult, DatasetInfo, ExperimentResults, PlotLinks, ProtocolInfo,
     ReferenceClassifier, ReferenceColumns, ReferencePerClass,
 };
 use crate::split::Splitter;
-use crate::{EvalError, Result, cv, metrics};
+use crate::{EvalError, Result, cv};
 
 /// Close speed of the simulated palpations, micro-steps per second.
 pub const SPEED_MICROSTEPS_PER_S: f64 = 200.0;
@@ -265,33 +265,16 @@ fn run_protocol(
         let outcome = cv::cross_validate(clf.as_ref(), &p.data, &folds)?;
         let mut res: ClassifierResult = cv::summarize(&outcome, &p.data.labels)?;
         res.name = e.name.to_string();
-        let cm = format!("{}_confusion_{}.svg", p.key, e.name);
-        report::confusion_heatmap_svg(
-            dir.join(&cm),
-            &format!("{} — {}: confusion (row %)", p.title, e.name),
-            &p.data.labels.class_names,
-            &res.confusion_row_percent,
+        files.extend(report::classifier_plots(
+            dir,
+            &format!("{}_", p.key),
+            &format!("{} — ", p.title),
+            &res,
+            &p.data.labels,
+            outcome.scores.view(),
+            &mut plots,
             force,
-        )?;
-        files.push(dir.join(&cm));
-        plots.confusion.insert(e.name.to_string(), cm);
-        let curves: Vec<(String, metrics::RocCurve)> =
-            metrics::one_vs_rest_roc(&p.data.labels.y, outcome.scores.view())?
-                .into_iter()
-                .zip(&p.data.labels.class_names)
-                .filter_map(|(c, n)| c.map(|c| (n.clone(), c)))
-                .collect();
-        if !curves.is_empty() {
-            let roc = format!("{}_roc_{}.svg", p.key, e.name);
-            report::roc_curves_svg(
-                dir.join(&roc),
-                &format!("{} — {}: ROC", p.title, e.name),
-                &curves,
-                force,
-            )?;
-            files.push(dir.join(&roc));
-            plots.roc.insert(e.name.to_string(), roc);
-        }
+        )?);
         results.classifiers.push(res);
     }
     let md = report::markdown_report(&results, reference, &plots);
@@ -437,15 +420,7 @@ fn comparison_paragraph(
 /// [`EvalError::WouldOverwrite`] when outputs exist and `force` is off; simulator,
 /// descriptor, classifier or I/O errors.
 pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
-    let dir = opts.out_dir.join("paper1");
-    let json = dir.join("results.json");
-    let md_path = dir.join("report.md");
-    for p in [&json, &md_path] {
-        if p.exists() && !opts.force {
-            return Err(EvalError::WouldOverwrite { path: p.clone() });
-        }
-    }
-    ensure_dir(&dir)?;
+    let (dir, json, md_path) = prepare_output(opts, "paper1")?;
     let reference = load_reference("paper1_pressure_descriptor.json");
     let reg = crate::default_registry()?;
     let entries = entries(opts.seed, opts.quick);
@@ -612,7 +587,7 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
     let text_json = serde_json::to_string_pretty(&doc).map_err(|e| {
         EvalError::Core(tactile_core::Error::param("results", "json", e.to_string()))
     })?;
-    write_text(&json, &text_json, opts.force)?;
+    report::write_new(&json, text_json.as_bytes(), opts.force)?;
     report::write_markdown(&md_path, &md, opts.force)?;
     files.push(json);
     files.push(md_path);
@@ -621,16 +596,6 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         files,
         text,
     })
-}
-
-/// Write a text file, refusing to overwrite without `force`.
-pub(crate) fn write_text(path: &std::path::Path, text: &str, force: bool) -> Result<()> {
-    if path.exists() && !force {
-        return Err(EvalError::WouldOverwrite {
-            path: path.to_path_buf(),
-        });
-    }
-    std::fs::write(path, text).map_err(|e| EvalError::io(path, e))
 }
 
 #[cfg(test)]

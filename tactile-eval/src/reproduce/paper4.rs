@@ -34,8 +34,7 @@ use tactile_core::{Labels, PluginConfig, RasterScan, Registry, TabularDataset};
 use tactile_features::{BaselineParams, ShapeClass, ShapeParams, ThresholdRule, estimate_shape};
 use tactile_hw::takktile::{ObjectKind, ScanConfig, ScanResult, TakkTileSpec, simulate_scans};
 
-use super::paper1::write_text;
-use super::{ReproduceOptions, Summary, ensure_dir, load_reference};
+use super::{ReproduceOptions, Summary, load_reference, prepare_output};
 use crate::metrics::ConfusionMatrix;
 use crate::report;
 use crate::{EvalError, Result, cv};
@@ -156,16 +155,22 @@ fn mask_from(pred: &[usize], rows: usize, cols: usize) -> Array2<bool> {
     Array2::from_shape_fn((rows, cols), |(r, c)| pred[r * cols + c] == 1)
 }
 
+/// The training scan's labelling rule (thresholds from its air readings) and its labelled
+/// pixel table, computed once per object and reused for every test scan.
+fn training_side(train: &ScanResult) -> Result<(ThresholdRule, TabularDataset)> {
+    let rule = ThresholdRule::from_scan(&train.scan, &BaselineParams::default()).map_err(feat)?;
+    let tr = pixel_dataset(&train.scan, &rule)?;
+    Ok((rule, tr))
+}
+
 fn pixel_runs(
     reg: &Registry,
     kind: ObjectKind,
-    train: &ScanResult,
+    (rule, tr): &(ThresholdRule, TabularDataset),
     test: &ScanResult,
     only: Option<&str>,
 ) -> Result<(Vec<PixelResult>, Option<Array2<bool>>)> {
-    let rule = ThresholdRule::from_scan(&train.scan, &BaselineParams::default()).map_err(feat)?;
-    let tr = pixel_dataset(&train.scan, &rule)?;
-    let te = pixel_dataset(&test.scan, &rule)?;
+    let te = pixel_dataset(&test.scan, rule)?;
     let mut out = Vec::new();
     let mut predicted = None;
     for (name, cfg, _) in classifiers() {
@@ -174,7 +179,7 @@ fn pixel_runs(
         }
         let clf = reg.classifiers.build(&cfg)?;
         let object_pixels = te.labels.y.iter().filter(|&&y| y == 1).count();
-        match cv::train_test(clf.as_ref(), &tr, &te) {
+        match cv::train_test(clf.as_ref(), tr, &te) {
             Ok(o) => {
                 let cm =
                     ConfusionMatrix::new(&te.labels.y, &o.predictions, &te.labels.class_names)?;
@@ -320,15 +325,7 @@ fn fmt_acc(v: Option<f64>) -> String {
 /// [`EvalError::WouldOverwrite`] when outputs exist and `force` is off; simulator,
 /// classifier or I/O errors.
 pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
-    let dir = opts.out_dir.join("paper4");
-    let json = dir.join("results.json");
-    let md_path = dir.join("report.md");
-    for p in [&json, &md_path] {
-        if p.exists() && !opts.force {
-            return Err(EvalError::WouldOverwrite { path: p.clone() });
-        }
-    }
-    ensure_dir(&dir)?;
+    let (dir, json, md_path) = prepare_output(opts, "paper4")?;
     let reference = load_reference("paper4_takktile_shapes.json");
     let refv = reference.as_ref().ok();
     let reg = crate::default_registry()?;
@@ -352,8 +349,9 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         type Pooled = (Vec<Vec<usize>>, f64, Option<String>, usize);
         let mut per_clf: BTreeMap<String, Pooled> = BTreeMap::new();
         let mut first_run = None;
+        let train = training_side(&scans[0])?;
         for test in &scans[1..] {
-            let (res, predicted) = pixel_runs(&reg, kind, &scans[0], test, None)?;
+            let (res, predicted) = pixel_runs(&reg, kind, &train, test, None)?;
             for r in res {
                 let e = per_clf
                     .entry(r.classifier.clone())
@@ -391,9 +389,7 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
             });
         }
         if let Some(run) = first_run {
-            let rule = ThresholdRule::from_scan(&scans[0].scan, &BaselineParams::default())
-                .map_err(feat)?;
-            let rule_mask = rule.label_scan(&run.test.scan).map_err(feat)?;
+            let rule_mask = train.0.label_scan(&run.test.scan).map_err(feat)?;
             shape_results.extend(shape_runs(&run, &rule_mask));
             if let Some(f) = plot_object(&run, &dir, opts.force, 20.0)? {
                 files.push(dir.join(&f));
@@ -402,16 +398,15 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         }
     }
 
-    // fine scan of the square and the circle, RBF SVM
+    // fine scan of every object, RBF SVM (the paper reports the square and the circle)
     let fine_cfg = ScanConfig::fine();
     let mut fine = Vec::new();
     for kind in ObjectKind::ALL {
         let scans = simulate_scans(&[kind], 2, &fine_cfg, &spec, opts.seed ^ 0xF1)?;
-        let (res, predicted) = pixel_runs(&reg, kind, &scans[0], &scans[1], Some("svm_rbf"))?;
+        let train = training_side(&scans[0])?;
+        let (res, predicted) = pixel_runs(&reg, kind, &train, &scans[1], Some("svm_rbf"))?;
         fine.extend(res);
-        let rule =
-            ThresholdRule::from_scan(&scans[0].scan, &BaselineParams::default()).map_err(feat)?;
-        let rule_mask = rule.label_scan(&scans[1].scan).map_err(feat)?;
+        let rule_mask = train.0.label_scan(&scans[1].scan).map_err(feat)?;
         let run = ObjectRun {
             kind,
             test: scans[1].clone(),
@@ -625,7 +620,7 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
     let text_json = serde_json::to_string_pretty(&doc).map_err(|e| {
         EvalError::Core(tactile_core::Error::param("results", "json", e.to_string()))
     })?;
-    write_text(&json, &text_json, opts.force)?;
+    report::write_new(&json, text_json.as_bytes(), opts.force)?;
     report::write_markdown(&md_path, &md, opts.force)?;
     files.push(json);
     files.push(md_path);
