@@ -60,11 +60,17 @@ impl Net {
     }
 }
 
-fn activate(act: Activation, z: &mut ArrayViewMut2<'_, f64>) {
+/// `z ← act(z + b)` row by row, in one pass over the buffer.
+fn bias_activate(act: Activation, z: &mut ArrayViewMut2<'_, f64>, b: &Array1<f64>) {
+    fn each(z: &mut ArrayViewMut2<'_, f64>, b: &Array1<f64>, f: impl Fn(f64) -> f64) {
+        for mut row in z.rows_mut() {
+            Zip::from(&mut row).and(b).for_each(|v, &b| *v = f(*v + b));
+        }
+    }
     match act {
-        Activation::Relu => z.mapv_inplace(|v| v.max(0.0)),
-        Activation::Tanh => z.mapv_inplace(f64::tanh),
-        Activation::Logistic => z.mapv_inplace(|v| 1.0 / (1.0 + (-v).exp())),
+        Activation::Relu => each(z, b, |v| v.max(0.0)),
+        Activation::Tanh => each(z, b, f64::tanh),
+        Activation::Logistic => each(z, b, |v| 1.0 / (1.0 + (-v).exp())),
     }
 }
 
@@ -93,8 +99,7 @@ fn forward(
     out: &mut ArrayViewMut2<'_, f64>,
 ) {
     general_mat_mul(1.0, x, &net.w1, 0.0, hidden);
-    *hidden += &net.b1;
-    activate(act, hidden);
+    bias_activate(act, hidden, &net.b1);
     general_mat_mul(1.0, hidden, &net.w2, 0.0, out);
     *out += &net.b2;
     output_fn(output, out);
@@ -272,11 +277,10 @@ fn train_once(p: &MlpParams, x: ArrayView2<'_, f64>, y1h: &Array2<f64>, seed: u6
             let mut d1 = w.d1.slice_axis_mut(Axis(0), Slice::from(0..m));
             general_mat_mul(1.0, &d2, &net.w2.t(), 0.0, &mut d1);
             match p.activation {
-                Activation::Relu => Zip::from(&mut d1).and(&hidden).for_each(|d, &a| {
-                    if a <= 0.0 {
-                        *d = 0.0;
-                    }
-                }),
+                // branch-free: the sign of a hidden unit is a coin flip to the predictor
+                Activation::Relu => Zip::from(&mut d1)
+                    .and(&hidden)
+                    .for_each(|d, &a| *d = if a > 0.0 { *d } else { 0.0 }),
                 Activation::Tanh => Zip::from(&mut d1)
                     .and(&hidden)
                     .for_each(|d, &a| *d *= 1.0 - a * a),
