@@ -1,6 +1,8 @@
 //! Training ([`Mlp`] as a [`Classifier`]: Adam on mini-batches, restarts) and the fitted
 //! network [`FittedMlp`].
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use ndarray::linalg::general_mat_mul;
 use ndarray::{Array1, Array2, ArrayView2, ArrayViewMut2, Axis, Slice, Zip};
 use rand::seq::SliceRandom;
@@ -60,6 +62,43 @@ impl Net {
     }
 }
 
+/// A contiguous (row-major, or the transpose of a row-major) view as a faer matrix.
+fn faer_view<'a>(a: ArrayView2<'a, f64>) -> Option<MatRef<'a, f64>> {
+    let (r, c) = a.dim();
+    if let Some(s) = a.to_slice() {
+        return Some(MatRef::from_row_major_slice(s, r, c));
+    }
+    a.reversed_axes()
+        .to_slice()
+        .map(|s| MatRef::from_row_major_slice(s, c, r).transpose())
+}
+
+/// `c ← a·b`.
+///
+/// The products of one MLP step are small and thin (200 × 10 × 100 at paper 1's size);
+/// faer's small-matrix kernels do them about 1.8x faster than ndarray's
+/// matrixmultiply (see the crate README). Operands that are not contiguous (a strided
+/// view passed to `predict`) take ndarray's general product instead.
+fn gemm(a: ArrayView2<'_, f64>, b: ArrayView2<'_, f64>, c: &mut ArrayViewMut2<'_, f64>) {
+    let (r, k) = c.dim();
+    if let (Some(fa), Some(fb), Some(s)) = (
+        faer_view(a.view()),
+        faer_view(b.view()),
+        c.view_mut().into_slice(),
+    ) {
+        matmul(
+            MatMut::from_row_major_slice_mut(s, r, k),
+            Accum::Replace,
+            fa,
+            fb,
+            1.0,
+            Par::Seq,
+        );
+        return;
+    }
+    general_mat_mul(1.0, &a, &b, 0.0, c);
+}
+
 /// `z ← act(z + b)` row by row, in one pass over the buffer.
 fn bias_activate(act: Activation, z: &mut ArrayViewMut2<'_, f64>, b: &Array1<f64>) {
     fn each(z: &mut ArrayViewMut2<'_, f64>, b: &Array1<f64>, f: impl Fn(f64) -> f64) {
@@ -98,9 +137,9 @@ fn forward(
     hidden: &mut ArrayViewMut2<'_, f64>,
     out: &mut ArrayViewMut2<'_, f64>,
 ) {
-    general_mat_mul(1.0, x, &net.w1, 0.0, hidden);
+    gemm(x.view(), net.w1.view(), hidden);
     bias_activate(act, hidden, &net.b1);
-    general_mat_mul(1.0, hidden, &net.w2, 0.0, out);
+    gemm(hidden.view(), net.w2.view(), out);
     *out += &net.b2;
     output_fn(output, out);
 }
@@ -124,6 +163,39 @@ fn data_loss_sum(loss: Loss, o: ArrayView2<'_, f64>, y: ArrayView2<'_, f64>) -> 
                 .and(y)
                 .fold(0.0, |acc, &p, &t| acc + (p - t) * (p - t))
         }
+    }
+}
+
+/// `d ← d · act'(a)` for the hidden deltas `d` and activations `a`, and `db ← Σ_rows d`
+/// (the bias gradient), in one pass.
+fn backprop_activation(
+    act: Activation,
+    d: &mut ArrayViewMut2<'_, f64>,
+    a: ArrayView2<'_, f64>,
+    db: &mut Array1<f64>,
+) {
+    fn each(
+        d: &mut ArrayViewMut2<'_, f64>,
+        a: ArrayView2<'_, f64>,
+        db: &mut Array1<f64>,
+        f: impl Fn(f64, f64) -> f64,
+    ) {
+        db.fill(0.0);
+        for (mut dr, ar) in d.rows_mut().into_iter().zip(a.rows()) {
+            Zip::from(&mut dr)
+                .and(&ar)
+                .and(&mut *db)
+                .for_each(|d, &a, g| {
+                    *d = f(*d, a);
+                    *g += *d;
+                });
+        }
+    }
+    match act {
+        // branch-free: the sign of a hidden unit is a coin flip to the predictor
+        Activation::Relu => each(d, a, db, |d, a| if a > 0.0 { d } else { 0.0 }),
+        Activation::Tanh => each(d, a, db, |d, a| d * (1.0 - a * a)),
+        Activation::Logistic => each(d, a, db, |d, a| d * (a * (1.0 - a))),
     }
 }
 
@@ -268,32 +340,17 @@ fn train_once(p: &MlpParams, x: ArrayView2<'_, f64>, y1h: &Array2<f64>, seed: u6
                 }
             }
             let reg = p.alpha / mf;
-            general_mat_mul(1.0, &hidden.t(), &d2, 0.0, &mut w.grad.w2);
+            gemm(hidden.t(), d2.view(), &mut w.grad.w2.view_mut());
             w.grad.w2.scaled_add(reg, &net.w2);
             w.grad.b2.fill(0.0);
             for r in d2.rows() {
                 w.grad.b2 += &r;
             }
             let mut d1 = w.d1.slice_axis_mut(Axis(0), Slice::from(0..m));
-            general_mat_mul(1.0, &d2, &net.w2.t(), 0.0, &mut d1);
-            match p.activation {
-                // branch-free: the sign of a hidden unit is a coin flip to the predictor
-                Activation::Relu => Zip::from(&mut d1)
-                    .and(&hidden)
-                    .for_each(|d, &a| *d = if a > 0.0 { *d } else { 0.0 }),
-                Activation::Tanh => Zip::from(&mut d1)
-                    .and(&hidden)
-                    .for_each(|d, &a| *d *= 1.0 - a * a),
-                Activation::Logistic => Zip::from(&mut d1)
-                    .and(&hidden)
-                    .for_each(|d, &a| *d *= a * (1.0 - a)),
-            }
-            general_mat_mul(1.0, &xb.t(), &d1, 0.0, &mut w.grad.w1);
+            gemm(d2.view(), net.w2.t(), &mut d1);
+            backprop_activation(p.activation, &mut d1, hidden.view(), &mut w.grad.b1);
+            gemm(xb.t(), d1.view(), &mut w.grad.w1.view_mut());
             w.grad.w1.scaled_add(reg, &net.w1);
-            w.grad.b1.fill(0.0);
-            for r in d1.rows() {
-                w.grad.b1 += &r;
-            }
 
             t = t.saturating_add(1);
             let step = AdamStep {
@@ -570,6 +627,35 @@ mod tests {
 
     fn small(p: MlpParams) -> Mlp {
         p.check().unwrap()
+    }
+
+    #[test]
+    fn gemm_matches_ndarray_for_contiguous_transposed_and_strided_operands() {
+        let a = Array2::from_shape_fn((7, 5), |(i, j)| (i * 5 + j) as f64 * 0.37 - 3.0);
+        let b = Array2::from_shape_fn((5, 6), |(i, j)| ((i + 2 * j) % 4) as f64 - 1.5);
+        let wide = Array2::from_shape_fn((7, 10), |(i, j)| (i + j) as f64);
+        // every other column: neither row- nor column-contiguous, takes the fallback
+        let strided = wide.slice_axis(Axis(1), Slice::new(0, None, 2));
+        let cases: Vec<(ArrayView2<'_, f64>, ArrayView2<'_, f64>)> = vec![
+            (a.view(), b.view()),
+            (a.t(), a.view()),
+            (b.t(), b.view().reversed_axes().reversed_axes()),
+            (strided.view(), b.view()),
+            (strided.t(), a.view()),
+        ];
+        for (x, y) in cases {
+            let want = x.dot(&y);
+            let mut got = Array2::from_elem(want.dim(), f64::NAN);
+            gemm(x.view(), y.view(), &mut got.view_mut());
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-12 * w.abs().max(1.0), "{got} vs {want}");
+            }
+        }
+        // a strided output also takes the fallback
+        let mut out = Array2::from_elem((7, 12), f64::NAN);
+        let mut view = out.slice_axis_mut(Axis(1), Slice::new(0, None, 2));
+        gemm(a.view(), b.view(), &mut view);
+        assert_eq!(view, a.dot(&b));
     }
 
     #[test]
