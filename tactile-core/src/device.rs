@@ -50,8 +50,9 @@ pub trait Sensor: Send {
 /// - An action the device does not know, or a configuration outside its limits, is an
 ///   [`crate::Error::InvalidParam`] or [`crate::Error::Unsupported`] before anything moves.
 /// - When the transport fails mid-action, the error is returned and nothing already read is
-///   silently discarded: implementations document where the partial frames go (real
-///   transports return them inside their own error type).
+///   discarded: it is a [`crate::Error::Interrupted`] whose recording holds every frame
+///   read before the failure ([`crate::Error::partial_recording`]). Errors before the
+///   first motion (bad parameters, a failed handshake) are the plain variants.
 /// - Simulators are deterministic given their seed.
 pub trait Gripper: Send {
     /// Device name, e.g. `"strain-gauge-gripper"`.

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::Recording;
+
 /// Everything that can go wrong in the core types and in the plug-in contracts.
 ///
 /// Every variant carries the structured facts a caller needs to fix the input, and its
@@ -110,6 +112,22 @@ pub enum Error {
         /// What happened.
         reason: String,
     },
+    /// A device action stopped part-way (the line dropped, the device stopped answering or
+    /// sent garbage mid-palpation); every frame recorded before the failure is kept in
+    /// `partial`, so a caller can save or use it ([`Error::partial_recording`]).
+    #[error(
+        "device `{}` stopped part-way through `{}`: {reason}",
+        partial.device,
+        partial.action.primitive
+    )]
+    Interrupted {
+        /// What happened, with the port and the count of samples read.
+        reason: String,
+        /// The action's recording up to the failure: device, object, action and trial as
+        /// a complete recording would have them, and the frames recorded so far (possibly
+        /// none).
+        partial: Box<Recording>,
+    },
     /// An I/O error, with the file it concerns.
     #[error("I/O error on {}: {source}", path.display())]
     Io {
@@ -148,6 +166,38 @@ impl Error {
         Error::Unsupported {
             what: what.into(),
             by: by.into(),
+        }
+    }
+
+    /// The frames a failed device action recorded before it stopped
+    /// ([`Error::Interrupted`]); `None` for every other error.
+    ///
+    /// ```
+    /// use tactile_core::{Action, Error, Recording};
+    /// let partial = Recording {
+    ///     device: "gripper".into(),
+    ///     object: None,
+    ///     action: Action { primitive: "palpate".into(), configuration: vec![], speed: 1.0 },
+    ///     trial: 0,
+    ///     frames: vec![Default::default(); 3],
+    /// };
+    /// let e = Error::Interrupted { reason: "line dropped".into(), partial: Box::new(partial) };
+    /// assert_eq!(e.partial_recording().map(|r| r.frames.len()), Some(3));
+    /// assert!(e.to_string().contains("stopped part-way through `palpate`"));
+    /// assert!(Error::param("k", 0, "must be positive").partial_recording().is_none());
+    /// ```
+    pub fn partial_recording(&self) -> Option<&Recording> {
+        match self {
+            Error::Interrupted { partial, .. } => Some(partial),
+            _ => None,
+        }
+    }
+
+    /// [`Error::partial_recording`] by value.
+    pub fn into_partial_recording(self) -> Option<Recording> {
+        match self {
+            Error::Interrupted { partial, .. } => Some(*partial),
+            _ => None,
         }
     }
 

@@ -7,7 +7,7 @@
 //! device delivered during the action (including the contact-search samples that never
 //! become frames). Nothing read is silently dropped.
 
-use tactile_core::Frame;
+use tactile_core::{Action, Frame, ObjectId, Recording};
 
 /// What can go wrong with a device, simulated or real.
 #[derive(Debug, thiserror::Error)]
@@ -213,9 +213,63 @@ impl HwError {
     }
 }
 
-/// Map a device error onto the core contract error, for [`tactile_core::Gripper`]
-/// implementations. The message keeps the counts; the frames themselves stay available
-/// through the device's own API (see [`crate::strain_gripper`]).
+impl HwError {
+    /// The core error of a failed action, for [`tactile_core::Gripper::execute`]: a
+    /// failure during the action (transport, protocol, disconnect, timeout, device `ERR`,
+    /// travel limit, no contact) becomes [`tactile_core::Error::Interrupted`], whose
+    /// recording (`device`, `object`, `action`, `trial` as a complete one would carry, and
+    /// the frames read so far) keeps everything read before the failure; other errors
+    /// convert as [`From`] does.
+    ///
+    /// ```
+    /// # use tactile_hw::HwError;
+    /// use tactile_core::{Action, Frame};
+    /// let e = HwError::Disconnected { port: "pty".into(), after_samples: 3, partial: vec![Frame::default(); 2] };
+    /// let action = Action { primitive: "palpate".into(), configuration: vec![0.0], speed: 400.0 };
+    /// let core = e.into_core_for("gripper", None, &action, 5);
+    /// let rec = core.partial_recording().unwrap();
+    /// assert_eq!((rec.frames.len(), rec.trial, rec.action.primitive.as_str()), (2, 5, "palpate"));
+    /// assert!(core.to_string().contains("disconnected"), "{core}");
+    /// ```
+    pub fn into_core_for(
+        self,
+        device: &str,
+        object: Option<ObjectId>,
+        action: &Action,
+        trial: u32,
+    ) -> tactile_core::Error {
+        // the variants that carry progress are exactly the ones raised mid-action
+        let mid_action = matches!(
+            self,
+            HwError::Transport { .. }
+                | HwError::Protocol { .. }
+                | HwError::Disconnected { .. }
+                | HwError::Timeout { .. }
+                | HwError::DeviceError { .. }
+                | HwError::TravelLimit { .. }
+                | HwError::NoContact { .. }
+        );
+        if !mid_action {
+            return self.into();
+        }
+        let frames = self.partial_frames().to_vec();
+        let reason = self.to_string();
+        tactile_core::Error::Interrupted {
+            reason,
+            partial: Box::new(Recording {
+                device: device.to_owned(),
+                object,
+                action: action.clone(),
+                trial,
+                frames,
+            }),
+        }
+    }
+}
+
+/// Map a device error onto the core contract error without the action's context: the
+/// message keeps the counts, the frames are dropped. [`tactile_core::Gripper`]
+/// implementations use [`HwError::into_core_for`] instead, which keeps them.
 impl From<HwError> for tactile_core::Error {
     fn from(e: HwError) -> Self {
         match e {

@@ -118,7 +118,7 @@ fn disconnect_mid_palpation_keeps_the_samples_read() {
 }
 
 #[test]
-fn disconnect_through_the_core_trait_keeps_the_frames_in_the_gripper() {
+fn disconnect_through_the_core_trait_keeps_the_frames_in_the_error() {
     let before = samples_before_first_level();
     let faults = EmulatorFaults {
         hang_up_after_reads: Some(before + 2),
@@ -127,7 +127,17 @@ fn disconnect_through_the_core_trait_keeps_the_frames_in_the_gripper() {
     let (g, emu) = start(faults, Duration::from_secs(2));
     let mut g = g.unwrap();
     let err = g.execute(&action(vec![0.0])).unwrap_err();
-    assert!(matches!(err, tactile_core::Error::Device { .. }), "{err}");
+    assert!(
+        matches!(err, tactile_core::Error::Interrupted { .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("disconnected"), "{err}");
+    let rec = err
+        .partial_recording()
+        .expect("the frames travel in the error");
+    assert_eq!(rec.frames[..], reference(vec![0.0]).frames[..2]);
+    assert_eq!(rec.action, action(vec![0.0]));
+    assert_eq!(rec.device, g.name());
     assert_eq!(g.take_partial().len(), 2);
     assert!(g.take_partial().is_empty());
     emu.join().unwrap().unwrap();

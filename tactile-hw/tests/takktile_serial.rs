@@ -134,9 +134,11 @@ fn disconnect_mid_scan_keeps_the_pixels_already_read() {
     }
     assert!(err.to_string().contains("2 frame(s)"));
     assert_eq!(g.take_partial().len(), 2);
-    // Through the core trait: a Device error, frames still available.
+    // Through the core trait after the hang-up: interrupted, with nothing read.
     let core = g.execute(&raster_action()).unwrap_err();
-    assert!(matches!(core, tactile_core::Error::Device { .. }));
+    let rec = core.partial_recording().expect("an interrupted action");
+    assert!(rec.frames.is_empty(), "nothing read after the hang-up");
+    assert_eq!(rec.action, raster_action());
     assert!(
         g.take_partial().is_empty(),
         "nothing read after the hang-up"
@@ -166,6 +168,29 @@ fn garbled_line_is_a_protocol_error_naming_it() {
         }
         other => panic!("expected a protocol error, got {other:?}"),
     }
+    assert_eq!(g.take_partial().len(), 1);
+    drop(g);
+    emu.join().unwrap().unwrap();
+}
+
+#[test]
+fn garbled_line_through_the_core_trait_keeps_the_pixel_in_the_error() {
+    let faults = EmulatorFaults {
+        garble_read: Some((30, "P 97 39 6#3 104 65 73".into())),
+        ..Default::default()
+    };
+    let (g, emu) = start(faults, Duration::from_secs(2));
+    let mut g = g.unwrap();
+    let err = g.execute(&raster_action()).unwrap_err();
+    assert!(err.to_string().contains("6#3"), "{err}");
+    let rec = err.into_partial_recording().expect("an interrupted action");
+    assert_eq!(
+        rec.frames.len(),
+        1,
+        "the pixel scanned before the garbled line"
+    );
+    assert_eq!(rec.action, raster_action());
+    assert_eq!(rec.trial, 0);
     assert_eq!(g.take_partial().len(), 1);
     drop(g);
     emu.join().unwrap().unwrap();

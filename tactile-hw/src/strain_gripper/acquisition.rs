@@ -369,9 +369,10 @@ impl GripperShell {
         on_frame: &mut dyn FnMut(&Frame) -> ControlFlow<()>,
     ) -> tactile_core::Result<Recording> {
         self.last_partial.clear();
-        self.execute(device, action, object, on_frame).map_err(|e| {
-            self.last_partial = e.partial_frames().to_vec();
-            e.into()
-        })
+        self.execute(device, action, object.clone(), on_frame)
+            .map_err(|e| {
+                self.last_partial = e.partial_frames().to_vec();
+                e.into_core_for(&self.name, object, action, self.trial)
+            })
     }
 }

@@ -24,7 +24,8 @@
 //!
 //! Every error of an action carries the frames recorded so far and the number of samples
 //! read ([`HwError::partial_frames`]); through the core [`Gripper`] trait the error is a
-//! [`tactile_core::Error::Device`] and the frames stay available from
+//! [`tactile_core::Error::Interrupted`] whose recording holds those frames (device, object,
+//! action and trial filled in), and they also stay available from
 //! [`StrainGaugeGripperSerial::take_partial`].
 
 use std::io::{Read, Write};

@@ -384,6 +384,22 @@ impl ScannerShell {
             frames,
         })
     }
+
+    /// [`ScannerShell::execute`] for the core trait: a failure mid-action is a
+    /// [`tactile_core::Error::Interrupted`] holding the frames recorded so far (also kept
+    /// in [`ScannerShell::last_partial`]).
+    ///
+    /// # Errors
+    /// As [`ScannerShell::execute`], mapped by [`HwError::into_core_for`].
+    pub fn execute_core<D: ScannerDevice + ?Sized>(
+        &mut self,
+        dev: &mut D,
+        action: &Action,
+        object: Option<ObjectId>,
+    ) -> tactile_core::Result<Recording> {
+        self.execute(dev, action, object.clone())
+            .map_err(|e| e.into_core_for(&self.name, object, action, self.trial))
+    }
 }
 
 #[cfg(test)]

@@ -532,7 +532,7 @@ impl Gripper for R12Scanner {
             self.check_object()?;
         }
         let object = self.object_id();
-        Ok(self.shell.execute(&mut self.physics, action, object)?)
+        self.shell.execute_core(&mut self.physics, action, object)
     }
 }
 

@@ -29,9 +29,9 @@
 //! Every error of an action carries the frames recorded so far (for `"raster_scan"`: the
 //! pixels already scanned; for `"tap"`: the descent frames) and the number of reads
 //! ([`HwError::partial_frames`]). Through the core [`Gripper`] trait the error becomes a
-//! [`tactile_core::Error::Device`] and the frames stay available from
-//! [`R12ScannerSerial::take_partial`]; [`R12ScannerSerial::execute_hw`] and
-//! [`R12ScannerSerial::scan`] return them inside the error.
+//! [`tactile_core::Error::Interrupted`] whose recording holds those frames; they also stay
+//! available from [`R12ScannerSerial::take_partial`]. [`R12ScannerSerial::execute_hw`] and
+//! [`R12ScannerSerial::scan`] return them inside the device error.
 
 use std::io::{Read, Write};
 use std::time::Instant;
@@ -230,7 +230,7 @@ impl<S: Read + Write + Send> Gripper for R12ScannerSerial<S> {
     }
 
     fn execute(&mut self, action: &Action) -> tactile_core::Result<Recording> {
-        Ok(self.execute_hw(action)?)
+        self.shell.execute_core(&mut self.client, action, None)
     }
 }
 
