@@ -173,17 +173,101 @@ pub struct PadSpec {
     pub spec: SensorSpec,
 }
 
-/// One joint of a gripper or hand.
+/// Unit of a joint's position and limits ([`JointSpec::unit`]).
+///
+/// Devices report positions in the unit their controller and their paper use (the R-12
+/// arm's Cartesian axes in millimetres, iCub encoders in degrees); [`JointUnit::to_si`]
+/// converts to radians or metres where a computation needs SI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum JointUnit {
+    /// Radians (revolute).
+    Radians,
+    /// Degrees (revolute).
+    Degrees,
+    /// Metres (prismatic).
+    Metres,
+    /// Millimetres (prismatic).
+    Millimetres,
+}
+
+impl JointUnit {
+    /// True for the units of a prismatic (linear) joint.
+    pub fn is_linear(self) -> bool {
+        matches!(self, JointUnit::Metres | JointUnit::Millimetres)
+    }
+
+    /// `value` in this unit, converted to radians (revolute) or metres (prismatic).
+    ///
+    /// ```
+    /// # use tactile_core::JointUnit;
+    /// assert_eq!(JointUnit::Millimetres.to_si(1500.0), 1.5);
+    /// assert!((JointUnit::Degrees.to_si(180.0) - std::f64::consts::PI).abs() < 1e-15);
+    /// assert_eq!(JointUnit::Radians.to_si(0.25), 0.25);
+    /// ```
+    pub fn to_si(self, value: f64) -> f64 {
+        match self {
+            JointUnit::Radians | JointUnit::Metres => value,
+            JointUnit::Degrees => value.to_radians(),
+            JointUnit::Millimetres => value * 1e-3,
+        }
+    }
+}
+
+/// One joint of a gripper or hand: its name, its limits and the unit of both (and of its
+/// entries in [`crate::Frame::joint_positions`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct JointSpec {
     /// Joint name.
     pub name: String,
-    /// Lower limit, radians (or metres for prismatic joints, see `prismatic`).
+    /// Lower limit, in `unit`.
     pub min: f64,
-    /// Upper limit.
+    /// Upper limit, in `unit`.
     pub max: f64,
-    /// True for a prismatic joint (limits in metres), false for revolute (radians).
-    pub prismatic: bool,
+    /// Unit of the limits and of the joint's positions in frames.
+    pub unit: JointUnit,
+}
+
+impl JointSpec {
+    /// A joint named `name` with limits `min ..= max` in `unit`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParam`] when a limit is not finite or `min > max`.
+    ///
+    /// ```
+    /// # use tactile_core::{JointSpec, JointUnit};
+    /// let x = JointSpec::new("x_mm", 0.0, 300.0, JointUnit::Millimetres).unwrap();
+    /// assert!(x.is_prismatic());
+    /// assert_eq!(x.to_si(150.0), 0.15);
+    /// assert!(JointSpec::new("bad", 1.0, 0.0, JointUnit::Radians).is_err());
+    /// ```
+    pub fn new(name: impl Into<String>, min: f64, max: f64, unit: JointUnit) -> Result<Self> {
+        let name = name.into();
+        if !(min.is_finite() && max.is_finite()) || min > max {
+            return Err(Error::param(
+                format!("limits of joint `{name}`"),
+                format!("{min} ..= {max}"),
+                "need finite limits with min <= max",
+            ));
+        }
+        Ok(Self {
+            name,
+            min,
+            max,
+            unit,
+        })
+    }
+
+    /// True for a prismatic (linear) joint.
+    pub fn is_prismatic(&self) -> bool {
+        self.unit.is_linear()
+    }
+
+    /// A position of this joint, converted to radians or metres ([`JointUnit::to_si`]).
+    pub fn to_si(&self, position: f64) -> f64 {
+        self.unit.to_si(position)
+    }
 }
 
 #[cfg(test)]

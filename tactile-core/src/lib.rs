@@ -23,7 +23,7 @@ pub use dataset::{
 pub use descriptor::{Descriptor, FittedDescriptor};
 pub use device::{Gripper, Sensor};
 pub use error::{Error, Result};
-pub use layout::{Grid, JointSpec, PadSpec, SensorSpec, Taxel, TaxelLayout, Unit};
+pub use layout::{Grid, JointSpec, JointUnit, PadSpec, SensorSpec, Taxel, TaxelLayout, Unit};
 pub use model::{
     Classifier, FittedClassifier, FittedRegressor, ParamGuard, Regressor, ScoreKind, Scores,
     Transduction, TransductiveClassifier,

@@ -22,7 +22,8 @@ pub struct Frame {
     pub time_s: f64,
     /// Every pad's values.
     pub pads: Vec<PadReading>,
-    /// Joint positions, radians (metres for prismatic joints), in the device's joint order.
+    /// Joint positions in the device's joint order, each in the unit of its
+    /// [`crate::JointSpec`] ([`crate::Gripper::joints`]).
     pub joint_positions: Vec<f64>,
     /// Joint torques, newton-metres (newtons for prismatic joints); empty when not measured.
     pub joint_torques: Vec<f64>,

@@ -122,7 +122,8 @@ fn frame_contract_holds_for_every_class() {
     let mut sim = StrainGaugeGripperSim::new(cfg.clone(), 3).unwrap();
     assert_eq!(sim.pads()[0].name, "bridge");
     assert_eq!(sim.joints().len(), 2);
-    assert!(sim.joints()[0].prismatic && !sim.joints()[1].prismatic);
+    assert!(sim.joints()[0].is_prismatic() && !sim.joints()[1].is_prismatic());
+    assert_eq!(sim.joints()[0].unit, tactile_core::JointUnit::Metres);
     assert_eq!(sim.primitives(), vec!["palpate", "palpate_rotations"]);
     for class in PAPER1_CLASSES {
         sim.place(&nominal_object(class).unwrap());

@@ -6,7 +6,7 @@
 //! module docs of [`crate::strain_gripper`].
 
 use serde::{Deserialize, Serialize};
-use tactile_core::{Error, JointSpec, PadSpec, SensorSpec, Taxel, TaxelLayout, Unit};
+use tactile_core::{Error, JointSpec, JointUnit, PadSpec, SensorSpec, Taxel, TaxelLayout, Unit};
 
 use crate::Result;
 
@@ -517,13 +517,13 @@ impl StrainGripperConfig {
                 name: "finger_travel".into(),
                 min: 0.0,
                 max: f64::from(self.full_travel_microsteps()) * self.travel_per_microstep_m(),
-                prismatic: true,
+                unit: JointUnit::Metres,
             },
             JointSpec {
                 name: "object_rotation".into(),
                 min: 0.0,
                 max: std::f64::consts::TAU,
-                prismatic: false,
+                unit: JointUnit::Radians,
             },
         ]
     }

@@ -7,7 +7,8 @@
 //! ([`ScannerShell`]). See [`crate::takktile::scanner`] for the procedure itself.
 
 use tactile_core::{
-    Action, Error, Frame, JointSpec, ObjectId, PadReading, PadSpec, Recording, Sensor, Unit,
+    Action, Error, Frame, JointSpec, JointUnit, ObjectId, PadReading, PadSpec, Recording, Sensor,
+    Unit,
 };
 
 use super::objects::SimObject;
@@ -204,7 +205,7 @@ impl ScannerShell {
             name: name.into(),
             min,
             max,
-            prismatic: true,
+            unit: JointUnit::Millimetres,
         };
         let fingertip = TakkTileFingertip::new(spec.clone(), 0)?;
         Ok(Self {

@@ -31,9 +31,9 @@
 //!
 //! # Recordings
 //!
-//! Joints are the Cartesian axes `x_mm`, `y_mm`, `z_mm`, **in millimetres** (the core's
-//! convention is metres for prismatic joints; paper 4's grid is in mm, so this device
-//! reports mm and names its joints accordingly).
+//! Joints are the Cartesian axes `x_mm`, `y_mm`, `z_mm`, in millimetres
+//! ([`tactile_core::JointUnit::Millimetres`]: paper 4's grid is in mm, so this device
+//! reports mm; `JointSpec::to_si` converts).
 //! - `"tap"`, configuration `[x_mm, y_mm]`: one frame per descent step.
 //! - `"raster_scan"`, configuration `[origin_x_mm, origin_y_mm, step_x_mm, step_y_mm, cols,
 //!   rows]`: one frame per pixel (row-major), the final frame of its tap;
@@ -945,6 +945,24 @@ mod tests {
         let s = scanner(0);
         assert_eq!(s.name(), DEVICE_NAME);
         assert_eq!(s.joints().len(), 3);
+        assert!(
+            s.joints()
+                .iter()
+                .all(|j| j.unit == tactile_core::JointUnit::Millimetres && j.min <= j.max)
+        );
+        // a tap's joint positions are inside the declared limits, in mm
+        let mut s = scanner(0);
+        let rec = s.execute(&act("tap", vec![10.0, 20.0])).unwrap();
+        for f in &rec.frames {
+            assert_eq!(f.joint_positions[..2], [10.0, 20.0]);
+            for (v, j) in f.joint_positions.iter().zip(s.joints()) {
+                assert!(
+                    (j.min..=j.max).contains(v),
+                    "{} = {v} outside {j:?}",
+                    j.name
+                );
+            }
+        }
         assert_eq!(s.pads()[0].layout.len(), 6);
         assert_eq!(s.primitives(), vec!["tap", "raster_scan"]);
         // Paper units: 0.904 x 1023 = 924.7, never reached by a few units of contact.
