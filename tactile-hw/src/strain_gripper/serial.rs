@@ -350,33 +350,10 @@ impl StrainGripperEmulator {
 mod tests {
     use super::*;
     use crate::strain_gripper::nominal_object;
-    use std::io::Cursor;
+    use crate::transport::ScriptedStream;
 
-    /// A scripted device: reads come from `rx`, writes are kept.
-    struct Scripted {
-        rx: Cursor<Vec<u8>>,
-        tx: Vec<u8>,
-    }
-    impl Read for Scripted {
-        fn read(&mut self, b: &mut [u8]) -> std::io::Result<usize> {
-            self.rx.read(b)
-        }
-    }
-    impl Write for Scripted {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.tx.extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-
-    fn client(script: &str) -> Result<StrainGripperClient<Scripted>> {
-        let s = Scripted {
-            rx: Cursor::new(script.as_bytes().to_vec()),
-            tx: vec![],
-        };
+    fn client(script: &str) -> Result<StrainGripperClient<ScriptedStream>> {
+        let s = ScriptedStream::new(script);
         StrainGripperClient::connect(
             LineTransport::new(s, "script", LineConfig::default()),
             &StrainGripperConfig::default(),
@@ -405,7 +382,7 @@ mod tests {
         ));
         assert_eq!(c.read_counts().unwrap(), 17);
         assert_eq!(
-            c.transport().get_ref().tx,
+            c.transport().get_ref().written(),
             b"HELLO\nREAD\nREAD\nREAD\n".to_vec()
         );
     }
@@ -415,30 +392,12 @@ mod tests {
         let mut physics = StrainGripperPhysics::new(StrainGripperConfig::default(), 1).unwrap();
         physics.place(Some(nominal_object("apple").unwrap()));
         let input = "HELLO\nSPEED 200\nROT 0\nCLOSE 5\nREAD\nOPEN\nFOO\nCLOSE 999999\n";
-        let s = Scripted {
-            rx: Cursor::new(input.as_bytes().to_vec()),
-            tx: vec![],
-        };
-        struct Both<'a>(&'a mut Scripted);
-        impl Read for Both<'_> {
-            fn read(&mut self, b: &mut [u8]) -> std::io::Result<usize> {
-                self.0.read(b)
-            }
-        }
-        impl Write for Both<'_> {
-            fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-                self.0.write(b)
-            }
-            fn flush(&mut self) -> std::io::Result<()> {
-                Ok(())
-            }
-        }
-        let mut s = s;
+        let mut s = ScriptedStream::new(input);
         let report = StrainGripperEmulator::new(physics, EmulatorFaults::default())
-            .serve(Both(&mut s))
+            .serve(&mut s)
             .unwrap();
         assert_eq!(report.reads, 1);
-        let out = String::from_utf8(s.tx).unwrap();
+        let out = s.written_text();
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines[0], "HELLO tactile-strain-gripper 1");
         assert_eq!(&lines[1..4], ["OK", "OK", "OK"]);

@@ -342,33 +342,10 @@ impl TakkTileEmulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::io::Cursor;
+    use crate::transport::ScriptedStream;
 
-    /// A scripted device: reads come from `rx`, writes are kept.
-    struct Scripted {
-        rx: Cursor<Vec<u8>>,
-        tx: Vec<u8>,
-    }
-    impl Read for Scripted {
-        fn read(&mut self, b: &mut [u8]) -> std::io::Result<usize> {
-            self.rx.read(b)
-        }
-    }
-    impl Write for Scripted {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.tx.extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-
-    fn client(script: &str) -> Result<TakkTileClient<Scripted>> {
-        let s = Scripted {
-            rx: Cursor::new(script.as_bytes().to_vec()),
-            tx: vec![],
-        };
+    fn client(script: &str) -> Result<TakkTileClient<ScriptedStream>> {
+        let s = ScriptedStream::new(script);
         TakkTileClient::connect(
             LineTransport::new(s, "script", LineConfig::default()),
             &TakkTileSpec::paper_units(),
@@ -402,7 +379,7 @@ mod tests {
             Err(HwError::DeviceError { .. })
         ));
         assert!(c.move_to(f64::NAN, 2.0, 3.0).is_err());
-        let sent = String::from_utf8(c.transport().get_ref().tx.clone()).unwrap();
+        let sent = c.transport().get_ref().written_text();
         assert!(sent.starts_with("HELLO\nREAD\n"));
         assert!(sent.contains("MOVE 1 2.5 6\n"));
     }
@@ -410,29 +387,13 @@ mod tests {
     #[test]
     fn emulator_answers_a_script() {
         let physics = ScannerPhysics::new(TakkTileSpec::paper_units(), 50.0, 1).unwrap();
-        let mut s = Scripted {
-            rx: Cursor::new(b"HELLO\nMOVE 10 10 6\nREAD\nMOVE a b c\nMOVE 1 1 nan\nFOO\n".to_vec()),
-            tx: vec![],
-        };
-        struct Both<'a>(&'a mut Scripted);
-        impl Read for Both<'_> {
-            fn read(&mut self, b: &mut [u8]) -> std::io::Result<usize> {
-                self.0.read(b)
-            }
-        }
-        impl Write for Both<'_> {
-            fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-                self.0.write(b)
-            }
-            fn flush(&mut self) -> std::io::Result<()> {
-                Ok(())
-            }
-        }
+        let mut s =
+            ScriptedStream::new("HELLO\nMOVE 10 10 6\nREAD\nMOVE a b c\nMOVE 1 1 nan\nFOO\n");
         let report = TakkTileEmulator::new(physics, EmulatorFaults::default())
-            .serve(Both(&mut s))
+            .serve(&mut s)
             .unwrap();
         assert_eq!(report, EmulatorReport { reads: 1, moves: 1 });
-        let out = String::from_utf8(s.tx).unwrap();
+        let out = s.written_text();
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines[0], "HELLO tactile-takktile-r12 1");
         assert_eq!(lines[1], "OK");

@@ -37,7 +37,9 @@
 //!    line).
 //! 4. In the action loop, map every error with [`HwError::with_progress`] so the frames
 //!    already read travel inside the error.
-//! 5. Write a device emulator that answers the same lines from a simulator and test the
+//! 5. Unit-test the client's parsing on a [`ScriptedStream`] (the device's lines as a
+//!    script, the host's commands collected).
+//! 6. Write a device emulator that answers the same lines from a simulator and test the
 //!    client end to end through `serialport::TTYPort::pair()` (see
 //!    [`crate::strain_gripper::serial`] and `tests/strain_serial.rs`).
 
@@ -45,6 +47,9 @@ use std::io::{ErrorKind, Read, Write};
 use std::time::{Duration, Instant};
 
 use crate::{HwError, Result};
+
+mod scripted;
+pub use scripted::ScriptedStream;
 
 /// Settings of a line transport.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,25 +72,7 @@ impl Default for LineConfig {
 
 /// ASCII lines over a byte stream, with deadlines and typed errors.
 ///
-/// ```
-/// use std::io::Cursor;
-/// use tactile_hw::transport::{LineConfig, LineTransport};
-/// // A stream whose reads return the device's lines and whose writes are collected.
-/// struct Loop { rx: Cursor<Vec<u8>>, tx: Vec<u8> }
-/// impl std::io::Read for Loop { fn read(&mut self, b: &mut [u8]) -> std::io::Result<usize> { self.rx.read(b) } }
-/// impl std::io::Write for Loop {
-///     fn write(&mut self, b: &[u8]) -> std::io::Result<usize> { self.tx.extend_from_slice(b); Ok(b.len()) }
-///     fn flush(&mut self) -> std::io::Result<()> { Ok(()) }
-/// }
-/// let s = Loop { rx: Cursor::new(b"# boot\r\nV 512\n".to_vec()), tx: vec![] };
-/// let mut t = LineTransport::new(s, "loop", LineConfig::default());
-/// t.send_line("READ").unwrap();
-/// let args = t.expect("V", "a `V <counts>` line").unwrap();
-/// assert_eq!(t.parse_arg::<u16>(&args, 0, "counts").unwrap(), 512);
-/// assert_eq!(t.get_ref().tx, b"READ\n");
-/// // The stream is now exhausted: end of stream is a disconnect.
-/// assert!(matches!(t.recv_line("anything"), Err(tactile_hw::HwError::Disconnected { .. })));
-/// ```
+/// See [`ScriptedStream`] for an example on an in-memory device.
 #[derive(Debug)]
 pub struct LineTransport<S> {
     stream: S,
@@ -391,42 +378,15 @@ pub fn open_serial(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::io::Cursor;
 
-    /// Reads come from `rx` (then `WouldBlock` forever when `silent`, else EOF); writes go to `tx`.
-    struct Mock {
-        rx: Cursor<Vec<u8>>,
-        tx: Vec<u8>,
-        silent: bool,
-    }
-
-    impl Read for Mock {
-        fn read(&mut self, b: &mut [u8]) -> std::io::Result<usize> {
-            let n = self.rx.read(b)?;
-            if n == 0 && self.silent {
-                return Err(std::io::Error::new(ErrorKind::WouldBlock, "no data"));
-            }
-            Ok(n)
-        }
-    }
-
-    impl Write for Mock {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.tx.extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-
-    fn t(rx: &[u8], silent: bool) -> LineTransport<Mock> {
+    fn t(rx: &[u8], silent: bool) -> LineTransport<ScriptedStream> {
+        let stream = if silent {
+            ScriptedStream::silent(rx)
+        } else {
+            ScriptedStream::new(rx)
+        };
         LineTransport::new(
-            Mock {
-                rx: Cursor::new(rx.to_vec()),
-                tx: vec![],
-                silent,
-            },
+            stream,
             "mock",
             LineConfig {
                 timeout: Duration::from_millis(30),
@@ -506,7 +466,7 @@ mod tests {
         let mut tr = t(b"", false);
         assert!(matches!(tr.send_line("A\nB"), Err(HwError::Core(_))));
         tr.send_line("CLOSE 3").unwrap();
-        assert_eq!(tr.get_ref().tx, b"CLOSE 3\n");
+        assert_eq!(tr.get_ref().written(), b"CLOSE 3\n");
     }
 
     #[test]
