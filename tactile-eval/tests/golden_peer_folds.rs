@@ -283,13 +283,10 @@ fn taislab_stratified_gnb_matches_sklearn_fold_by_fold() {
     );
 }
 
-/// Ignored because it is slow: 10 folds × 110 queries × 990 rows × 1400 pixels of
-/// brute-force distances take about 7–9 s on the shared 2-core machine, both at the test
-/// profile's opt-level 1 and in release (scikit-learn: about 0.9 s, one thread), which is
-/// too much for the default suite. Run it with
-/// `cargo test --release -p tactile-eval --test golden_peer_folds -- --ignored taislab`.
+/// 10 folds × 110 queries × 990 rows × 1400 pixels: the neighbours are pre-selected with
+/// a matrix product and then measured exactly (`knn` module), well under a second here
+/// (the direct loop took 7–9 s and kept this test out of the default suite).
 #[test]
-#[ignore = "slow at opt-level 1; run with --release -- --ignored"]
 fn taislab_stratified_knn_matches_sklearn_fold_by_fold() {
     if !data_present(TAISLAB_NPY) {
         return;

@@ -18,7 +18,9 @@
 //! data.
 
 use nalgebra::{DMatrix, SymmetricEigen};
-use ndarray::{Array2, ArrayView1, ArrayView2, Axis};
+use ndarray::{Array2, ArrayView1, ArrayView2, Axis, Slice};
+
+use crate::linalg::gemm;
 use serde::{Deserialize, Serialize};
 use tactile_core::{
     Classifier, Error, FittedClassifier, ParamGuard, Registry, Result, ScoreKind, Scores,
@@ -255,16 +257,11 @@ impl KnnModel {
     pub fn kneighbors(&self, x: ArrayView2<'_, f64>) -> Result<Vec<Vec<(usize, f64)>>> {
         check_predict_input(x, self.n_features)?;
         let q = self.queries(x);
-        let mut buf = Vec::with_capacity(self.train.nrows());
-        Ok(q.axis_iter(Axis(0))
-            .map(|row| {
-                self.nearest(row, &mut buf);
-                buf[..self.k]
-                    .iter()
-                    .map(|&(d2, i)| (i, d2.sqrt()))
-                    .collect()
-            })
-            .collect())
+        let mut out = Vec::with_capacity(q.nrows());
+        self.for_each_nearest(q.view(), |_, nb| {
+            out.push(nb.iter().map(|&(d2, i)| (i, d2.sqrt())).collect());
+        });
+        Ok(out)
     }
 
     fn queries(&self, x: ArrayView2<'_, f64>) -> Array2<f64> {
@@ -274,25 +271,108 @@ impl KnnModel {
         }
     }
 
-    /// Fill `buf` with `(squared distance, index)` and move the `k` smallest to the front,
-    /// sorted by `(distance, index)`.
+    /// Call `f(query row, neighbours)` for every row of `q` (already whitened) in order,
+    /// with its `k` nearest training rows as `(squared distance, index)` sorted by
+    /// `(distance, index)`.
+    ///
+    /// The squared distances are always the exact `Σ (a − b)²` of [`sq_dist`]. From
+    /// [`GEMM_MIN_FEATURES`] features on, a product `Q·Tᵀ` first gives every distance
+    /// approximately (`‖q‖² + ‖t‖² − 2 q·t`, scikit-learn's formula); only the training
+    /// rows whose approximation is within twice its rounding bound of the `k`-th smallest
+    /// are then measured exactly and ranked. Every true neighbour is among them (its
+    /// approximation is at most the `k`-th approximation plus twice the bound), so the
+    /// result is the same as measuring every row exactly, at the cost of a GEMM.
+    fn for_each_nearest(&self, q: ArrayView2<'_, f64>, mut f: impl FnMut(usize, &[(f64, usize)])) {
+        let (n, d, k) = (self.train.nrows(), self.train.ncols(), self.k);
+        let mut buf = Vec::with_capacity(n);
+        if d < GEMM_MIN_FEATURES || q.nrows() == 0 {
+            for (r, row) in q.rows().into_iter().enumerate() {
+                self.nearest(row, &mut buf);
+                f(r, &buf[..k]);
+            }
+            return;
+        }
+        let train_sq: Vec<f64> = self.train.rows().into_iter().map(|t| t.dot(&t)).collect();
+        let train_sq_max = train_sq.iter().copied().fold(0.0, f64::max);
+        // |computed − exact| ≤ (2 γ_d + 6 ε)(‖q‖² + ‖t‖²), γ_d = d ε / (1 − d ε); doubled
+        let rel = 2.0
+            * (2.0 * d as f64 * f64::EPSILON / (1.0 - d as f64 * f64::EPSILON)
+                + 6.0 * f64::EPSILON);
+        let block = (BLOCK_ENTRIES / n.max(1)).clamp(1, q.nrows());
+        let mut products = Array2::zeros((block, n));
+        let mut exact = Vec::with_capacity(n);
+        for start in (0..q.nrows()).step_by(block) {
+            let rows = q.slice_axis(Axis(0), Slice::from(start..(start + block).min(q.nrows())));
+            let mut g = products.slice_axis_mut(Axis(0), Slice::from(0..rows.nrows()));
+            gemm(rows.view(), self.train.t(), &mut g);
+            for (i, (qrow, grow)) in rows.rows().into_iter().zip(g.rows()).enumerate() {
+                let q_sq = qrow.dot(&qrow);
+                let bound = rel * (q_sq + train_sq_max);
+                if !bound.is_finite() {
+                    // values near the overflow range: measure every row exactly
+                    self.nearest(qrow, &mut buf);
+                    f(start + i, &buf[..k]);
+                    continue;
+                }
+                buf.clear();
+                buf.extend(
+                    grow.iter()
+                        .zip(&train_sq)
+                        .enumerate()
+                        .map(|(j, (&g, &t))| (q_sq + t - 2.0 * g, j)),
+                );
+                select_k(&mut buf, k);
+                let cut = buf[k - 1].0 + 2.0 * bound;
+                exact.clear();
+                exact.extend(
+                    buf[..k]
+                        .iter()
+                        .chain(buf[k..].iter().filter(|c| c.0 <= cut))
+                        .map(|&(_, j)| (sq_dist(qrow, self.train.row(j)), j)),
+                );
+                select_k(&mut exact, k);
+                f(start + i, &exact[..k]);
+            }
+        }
+    }
+
+    /// Fill `buf` with the exact `(squared distance, index)` of every training row and
+    /// move the `k` smallest to the front, sorted by `(distance, index)`.
     fn nearest(&self, q: ArrayView1<'_, f64>, buf: &mut Vec<(f64, usize)>) {
         buf.clear();
-        let qs = q.as_slice();
-        for (i, t) in self.train.axis_iter(Axis(0)).enumerate() {
-            let d2 = match (qs, t.as_slice()) {
-                (Some(a), Some(b)) => a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>(),
-                _ => q.iter().zip(&t).map(|(u, v)| (u - v) * (u - v)).sum(),
-            };
-            buf.push((d2, i));
-        }
-        let cmp = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
-        let k = self.k;
-        if k < buf.len() {
-            buf.select_nth_unstable_by(k - 1, cmp);
-        }
-        buf[..k].sort_unstable_by(cmp);
+        buf.extend(
+            self.train
+                .rows()
+                .into_iter()
+                .enumerate()
+                .map(|(i, t)| (sq_dist(q, t), i)),
+        );
+        select_k(buf, self.k);
     }
+}
+
+/// From this many features on, neighbours are pre-selected with a matrix product
+/// (see `KnnModel::for_each_nearest`); below it the direct loop is faster.
+const GEMM_MIN_FEATURES: usize = 16;
+
+/// Distances held at once by the pre-selection (query rows per block × training rows).
+const BLOCK_ENTRIES: usize = 1 << 20;
+
+/// Exact squared Euclidean distance, summed in feature order.
+fn sq_dist(a: ArrayView1<'_, f64>, b: ArrayView1<'_, f64>) -> f64 {
+    match (a.as_slice(), b.as_slice()) {
+        (Some(a), Some(b)) => a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>(),
+        _ => a.iter().zip(&b).map(|(u, v)| (u - v) * (u - v)).sum(),
+    }
+}
+
+/// Move the `k` smallest `(distance, index)` pairs (`1 ≤ k ≤ len`) to the front, sorted.
+fn select_k(buf: &mut [(f64, usize)], k: usize) {
+    let cmp = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    if k < buf.len() {
+        buf.select_nth_unstable_by(k - 1, cmp);
+    }
+    buf[..k].sort_unstable_by(cmp);
 }
 
 #[typetag::serde(name = "knn")]
@@ -314,10 +394,8 @@ impl FittedClassifier for KnnModel {
         let q = self.queries(x);
         let nc = self.classes.len();
         let mut values = Array2::zeros((x.nrows(), nc));
-        let mut buf = Vec::with_capacity(self.train.nrows());
-        for (row, mut out) in q.axis_iter(Axis(0)).zip(values.axis_iter_mut(Axis(0))) {
-            self.nearest(row, &mut buf);
-            let nb = &buf[..self.k];
+        self.for_each_nearest(q.view(), |r, nb| {
+            let mut out = values.row_mut(r);
             match self.weights {
                 Weights::Uniform => {
                     for &(_, i) in nb {
@@ -347,7 +425,7 @@ impl FittedClassifier for KnnModel {
                     out[self.y_index[i]] += 1.0 / self.k as f64;
                 }
             }
-        }
+        });
         Ok(Scores {
             kind: ScoreKind::Probability,
             values,
@@ -384,6 +462,46 @@ mod tests {
         }
         .check()
         .unwrap()
+    }
+
+    /// The pre-selection by a product must give exactly the neighbours of the direct loop,
+    /// also where the product's formula cancels badly (a large common offset, differences
+    /// of 1e-6), on exact duplicates (ties broken by index) and for k = n.
+    #[test]
+    fn product_preselection_equals_the_exact_brute_force() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let d = 40;
+        for (offset, scale) in [(0.0, 1.0), (1e6, 1e-6), (-3e3, 1e-3)] {
+            let mut train =
+                Array2::from_shape_fn((300, d), |_| offset + scale * rng.random_range(-1.0..1.0));
+            // duplicates of row 5 at rows 17 and 250
+            let r5 = train.row(5).to_owned();
+            train.row_mut(17).assign(&r5);
+            train.row_mut(250).assign(&r5);
+            let y: Vec<usize> = (0..300).map(|i| i % 3).collect();
+            let mut queries =
+                Array2::from_shape_fn((90, d), |_| offset + scale * rng.random_range(-1.0..1.0));
+            queries.row_mut(0).assign(&r5);
+            for k in [1, 5, 300] {
+                let m = knn(k).fit_model(train.view(), &y).unwrap();
+                let mut buf = Vec::new();
+                let mut rows = 0;
+                m.for_each_nearest(queries.view(), |r, nb| {
+                    m.nearest(queries.row(r), &mut buf);
+                    assert_eq!(nb, &buf[..k], "offset {offset}, k {k}, query {r}");
+                    rows += 1;
+                });
+                assert_eq!(rows, 90);
+                let first = &m
+                    .kneighbors(queries.slice_axis(Axis(0), Slice::from(0..1)))
+                    .unwrap()[0];
+                assert_eq!(first[0], (5, 0.0));
+                if k >= 5 {
+                    assert_eq!((first[1].0, first[2].0), (17, 250));
+                }
+            }
+        }
     }
 
     #[test]

@@ -6,6 +6,7 @@ mod error;
 pub mod decision_tree;
 pub mod kde_nb;
 pub mod knn;
+mod linalg;
 pub mod mlp;
 pub mod naive_bayes;
 pub mod preprocessing;

@@ -1,9 +1,6 @@
 //! Training ([`Mlp`] as a [`Classifier`]: Adam on mini-batches, restarts) and the fitted
 //! network [`FittedMlp`].
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, MatMut, MatRef, Par};
-use ndarray::linalg::general_mat_mul;
 use ndarray::{Array1, Array2, ArrayView2, ArrayViewMut2, Axis, Slice, Zip};
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
@@ -14,6 +11,7 @@ use tactile_core::{
 };
 
 use super::hyperparams::{Activation, Loss, Mlp, MlpParams, Output};
+use crate::linalg::gemm;
 
 /// Weights of the network: `hidden = act(x·w1 + b1)`, `out = output(hidden·w2 + b2)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -60,43 +58,6 @@ impl Net {
     fn sq_weights(&self) -> f64 {
         self.w1.iter().map(|v| v * v).sum::<f64>() + self.w2.iter().map(|v| v * v).sum::<f64>()
     }
-}
-
-/// A contiguous (row-major, or the transpose of a row-major) view as a faer matrix.
-fn faer_view<'a>(a: ArrayView2<'a, f64>) -> Option<MatRef<'a, f64>> {
-    let (r, c) = a.dim();
-    if let Some(s) = a.to_slice() {
-        return Some(MatRef::from_row_major_slice(s, r, c));
-    }
-    a.reversed_axes()
-        .to_slice()
-        .map(|s| MatRef::from_row_major_slice(s, c, r).transpose())
-}
-
-/// `c ← a·b`.
-///
-/// The products of one MLP step are small and thin (200 × 10 × 100 at paper 1's size);
-/// faer's small-matrix kernels do them about 1.8x faster than ndarray's
-/// matrixmultiply (see the crate README). Operands that are not contiguous (a strided
-/// view passed to `predict`) take ndarray's general product instead.
-fn gemm(a: ArrayView2<'_, f64>, b: ArrayView2<'_, f64>, c: &mut ArrayViewMut2<'_, f64>) {
-    let (r, k) = c.dim();
-    if let (Some(fa), Some(fb), Some(s)) = (
-        faer_view(a.view()),
-        faer_view(b.view()),
-        c.view_mut().into_slice(),
-    ) {
-        matmul(
-            MatMut::from_row_major_slice_mut(s, r, k),
-            Accum::Replace,
-            fa,
-            fb,
-            1.0,
-            Par::Seq,
-        );
-        return;
-    }
-    general_mat_mul(1.0, &a, &b, 0.0, c);
 }
 
 /// `z ← act(z + b)` row by row, in one pass over the buffer.
@@ -627,35 +588,6 @@ mod tests {
 
     fn small(p: MlpParams) -> Mlp {
         p.check().unwrap()
-    }
-
-    #[test]
-    fn gemm_matches_ndarray_for_contiguous_transposed_and_strided_operands() {
-        let a = Array2::from_shape_fn((7, 5), |(i, j)| (i * 5 + j) as f64 * 0.37 - 3.0);
-        let b = Array2::from_shape_fn((5, 6), |(i, j)| ((i + 2 * j) % 4) as f64 - 1.5);
-        let wide = Array2::from_shape_fn((7, 10), |(i, j)| (i + j) as f64);
-        // every other column: neither row- nor column-contiguous, takes the fallback
-        let strided = wide.slice_axis(Axis(1), Slice::new(0, None, 2));
-        let cases: Vec<(ArrayView2<'_, f64>, ArrayView2<'_, f64>)> = vec![
-            (a.view(), b.view()),
-            (a.t(), a.view()),
-            (b.t(), b.view().reversed_axes().reversed_axes()),
-            (strided.view(), b.view()),
-            (strided.t(), a.view()),
-        ];
-        for (x, y) in cases {
-            let want = x.dot(&y);
-            let mut got = Array2::from_elem(want.dim(), f64::NAN);
-            gemm(x.view(), y.view(), &mut got.view_mut());
-            for (g, w) in got.iter().zip(&want) {
-                assert!((g - w).abs() <= 1e-12 * w.abs().max(1.0), "{got} vs {want}");
-            }
-        }
-        // a strided output also takes the fallback
-        let mut out = Array2::from_elem((7, 12), f64::NAN);
-        let mut view = out.slice_axis_mut(Axis(1), Slice::new(0, None, 2));
-        gemm(a.view(), b.view(), &mut view);
-        assert_eq!(view, a.dot(&b));
     }
 
     #[test]
