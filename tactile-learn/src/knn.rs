@@ -13,7 +13,9 @@
 //! scikit-learn does.
 //!
 //! Complexity: fit O(n·d) (plus O(n·d² + d³) for Mahalanobis); prediction O(m·n·d) for `m`
-//! queries, with an O(n) partial selection per query. Brute force is the right choice at the
+//! queries, with an O(n) partial selection per query. From 16 features on, the O(m·n·d)
+//! part is one matrix product (faer), which only pre-selects candidates: the reported
+//! neighbours and distances are always the exact ones (see `KnnModel::kneighbors`). Brute force is the right choice at the
 //! sizes of these papers (n ≤ ~10⁴); a k-d tree only pays off in low dimension with much more
 //! data.
 
@@ -250,7 +252,10 @@ pub struct KnnModel {
 
 impl KnnModel {
     /// The `k` nearest training rows of each query: `(training index, distance)`, nearest
-    /// first, ties in training order.
+    /// first, ties in training order. Distances are the exact `sqrt(Σ (a − b)²)`: with 16
+    /// or more features a matrix product (`‖q‖² + ‖t‖² − 2 q·t`, as scikit-learn computes
+    /// them) first narrows the candidates within a proven rounding bound, so the result is
+    /// the same as measuring every training row.
     ///
     /// # Errors
     /// [`Error::ShapeMismatch`], [`Error::NonFinite`].
