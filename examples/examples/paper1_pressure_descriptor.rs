@@ -86,6 +86,12 @@ fn main() -> anyhow::Result<()> {
         );
     }
 
+    println!(
+        "(the MLP above is one training run per fold, scikit-learn's default; the report \
+         below keeps the best of 3 restarts per fold, the paper's \"several random restarts\", \
+         so its MLP column can differ slightly)"
+    );
+
     // 4. the full report
     let summary = paper1::run(&ReproduceOptions {
         out_dir: out_dir.into(),
