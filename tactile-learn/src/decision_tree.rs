@@ -505,6 +505,42 @@ impl DecisionTreeModel {
     }
 
     /// The leaf a row ends in.
+    /// A deserialized model is outside input: the nodes must form a tree in preorder
+    /// (children after their parent, inside the node list, so a walk ends), split on
+    /// existing features, and count every class.
+    fn check_consistent(&self) -> Result<()> {
+        let k = self.classes.len();
+        let n = self.nodes.len();
+        let bad = |id: usize, what: String| {
+            Err(Error::shape(
+                "nodes of a fitted decision tree (corrupt model file?)",
+                what,
+                format!("node {id}: {:?}", self.nodes.get(id)),
+            ))
+        };
+        if n == 0 {
+            return bad(0, "a root node".into());
+        }
+        for (id, node) in self.nodes.iter().enumerate() {
+            if node.counts.len() != k {
+                return bad(id, format!("{k} class counts"));
+            }
+            if let Some(sp) = &node.split {
+                let child_ok = |c: usize| c > id && c < n;
+                if !(child_ok(sp.left) && child_ok(sp.right)) || sp.feature >= self.n_features {
+                    return bad(
+                        id,
+                        format!(
+                            "children after node {id} and before {n}, a feature below {}",
+                            self.n_features
+                        ),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn leaf(&self, row: ArrayView1<'_, f64>) -> usize {
         let mut id = 0;
         while let Some(s) = &self.nodes[id].split {
@@ -701,6 +737,7 @@ impl FittedClassifier for DecisionTreeModel {
     }
 
     fn scores(&self, x: ArrayView2<'_, f64>) -> Result<Scores> {
+        self.check_consistent()?;
         check_predict_input(x, self.n_features)?;
         let mut values = Array2::zeros((x.nrows(), self.classes.len()));
         for (row, mut out) in x.axis_iter(Axis(0)).zip(values.axis_iter_mut(Axis(0))) {
@@ -737,6 +774,39 @@ mod tests {
     use ndarray::array;
     use proptest::prelude::*;
     use tactile_core::testkit::{ClassifierChecks, check_classifier};
+
+    /// A model file is outside input: arrays that do not fit together are a typed error
+    /// at prediction time, never a panic (or an endless walk).
+    #[test]
+    fn corrupt_deserialized_model_is_an_error() {
+        let x = array![
+            [0.0, 1.0],
+            [0.2, 1.1],
+            [0.1, 0.9],
+            [2.0, 3.0],
+            [2.2, 3.1],
+            [1.9, 2.8]
+        ];
+        let y = [0, 0, 0, 1, 1, 1];
+        let good = default_tree().fit_model(x.view(), &y).unwrap();
+        let json = serde_json::to_value(&good).unwrap();
+        for (pointer, value) in [
+            ("/nodes/0/split/left", serde_json::json!(0)),
+            ("/nodes/0/split/feature", serde_json::json!(7)),
+            ("/nodes", serde_json::json!([])),
+            ("/nodes/1/counts", serde_json::json!([1.0])),
+        ] {
+            let mut bad = json.clone();
+            *bad.pointer_mut(pointer).expect("field of the model") = value;
+            let bad: DecisionTreeModel = serde_json::from_value(bad).unwrap();
+            assert!(
+                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
+                "{pointer}"
+            );
+            assert!(bad.predict(x.view()).is_err(), "{pointer}");
+        }
+        assert!(good.scores(x.view()).is_ok());
+    }
 
     fn tree(p: DecisionTreeParams) -> DecisionTree {
         p.check().unwrap()

@@ -186,6 +186,31 @@ pub struct KdeNbModel {
 }
 
 impl KdeNbModel {
+    /// A deserialized model is outside input: its arrays must fit together.
+    fn check_consistent(&self) -> Result<()> {
+        let (k, d) = (self.classes.len(), self.bandwidth.ncols());
+        let fits = self.bandwidth.nrows() == k
+            && self.log_prior.len() == k
+            && self.values.len() == k
+            && self
+                .values
+                .iter()
+                .all(|c| c.len() == d && c.iter().all(|v| !v.is_empty()));
+        if !fits {
+            return Err(Error::shape(
+                "arrays of a fitted kernel-density NB (corrupt model file?)",
+                format!("{k} × {d} bandwidths, {k} priors, {k} × {d} non-empty value lists"),
+                format!(
+                    "{:?} bandwidths, {} priors, {} classes of value lists",
+                    self.bandwidth.dim(),
+                    self.log_prior.len(),
+                    self.values.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The bandwidths, classes × features (after the floor).
     pub fn bandwidth(&self) -> &Array2<f64> {
         &self.bandwidth
@@ -196,6 +221,7 @@ impl KdeNbModel {
     /// # Errors
     /// [`Error::ShapeMismatch`], [`Error::NonFinite`].
     pub fn joint_log_likelihood(&self, x: ArrayView2<'_, f64>) -> Result<Array2<f64>> {
+        self.check_consistent()?;
         check_predict_input(x, self.bandwidth.ncols())?;
         let k = self.classes.len();
         let norm = 0.5 * (2.0 * std::f64::consts::PI).ln();
@@ -301,6 +327,39 @@ mod tests {
     use ndarray::array;
     use proptest::prelude::*;
     use tactile_core::testkit::{ClassifierChecks, check_classifier};
+
+    /// A model file is outside input: arrays that do not fit together are a typed error
+    /// at prediction time, never a panic (or an endless walk).
+    #[test]
+    fn corrupt_deserialized_model_is_an_error() {
+        let x = array![
+            [0.0, 1.0],
+            [0.2, 1.1],
+            [0.1, 0.9],
+            [2.0, 3.0],
+            [2.2, 3.1],
+            [1.9, 2.8]
+        ];
+        let y = [0, 0, 0, 1, 1, 1];
+        let good = kde(Bandwidth::Silverman, true)
+            .fit_model(x.view(), &y)
+            .unwrap();
+        let json = serde_json::to_value(&good).unwrap();
+        for (pointer, value) in [
+            ("/values", serde_json::json!([[[0.0], [1.0]]])),
+            ("/values/0/1", serde_json::json!([])),
+        ] {
+            let mut bad = json.clone();
+            *bad.pointer_mut(pointer).expect("field of the model") = value;
+            let bad: KdeNbModel = serde_json::from_value(bad).unwrap();
+            assert!(
+                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
+                "{pointer}"
+            );
+            assert!(bad.predict(x.view()).is_err(), "{pointer}");
+        }
+        assert!(good.scores(x.view()).is_ok());
+    }
 
     fn kde(bandwidth: Bandwidth, exact: bool) -> KdeNb {
         KdeNbParams {

@@ -260,6 +260,7 @@ impl KnnModel {
     /// # Errors
     /// [`Error::ShapeMismatch`], [`Error::NonFinite`].
     pub fn kneighbors(&self, x: ArrayView2<'_, f64>) -> Result<Vec<Vec<(usize, f64)>>> {
+        self.check_consistent()?;
         check_predict_input(x, self.n_features)?;
         let q = self.queries(x);
         let mut out = Vec::with_capacity(q.nrows());
@@ -267,6 +268,36 @@ impl KnnModel {
             out.push(nb.iter().map(|&(d2, i)| (i, d2.sqrt())).collect());
         });
         Ok(out)
+    }
+
+    /// A deserialized model is outside input: its arrays must fit together and `k` must
+    /// be between 1 and the training size.
+    fn check_consistent(&self) -> Result<()> {
+        let (n, d) = self.train.dim();
+        let whitening_ok = match &self.whitening {
+            None => d == self.n_features,
+            Some(w) => w.ncols() == self.n_features && w.nrows() == d,
+        };
+        if !(1..=n).contains(&self.k)
+            || self.y_index.len() != n
+            || self.y_index.iter().any(|&c| c >= self.classes.len())
+            || !whitening_ok
+        {
+            return Err(Error::shape(
+                "arrays of a fitted kNN (corrupt model file?)",
+                format!(
+                    "1 ≤ k ≤ {n} training rows, {n} class indices below {}, {} features",
+                    self.classes.len(),
+                    self.n_features
+                ),
+                format!(
+                    "k = {}, {} class indices, {n} × {d} training rows",
+                    self.k,
+                    self.y_index.len()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn queries(&self, x: ArrayView2<'_, f64>) -> Array2<f64> {
@@ -395,6 +426,7 @@ impl FittedClassifier for KnnModel {
     }
 
     fn scores(&self, x: ArrayView2<'_, f64>) -> Result<Scores> {
+        self.check_consistent()?;
         check_predict_input(x, self.n_features)?;
         let q = self.queries(x);
         let nc = self.classes.len();
@@ -459,6 +491,39 @@ mod tests {
     use ndarray::array;
     use proptest::prelude::*;
     use tactile_core::testkit::{ClassifierChecks, check_classifier};
+
+    /// A model file is outside input: arrays that do not fit together are a typed error
+    /// at prediction time, never a panic (or an endless walk).
+    #[test]
+    fn corrupt_deserialized_model_is_an_error() {
+        let x = array![
+            [0.0, 1.0],
+            [0.2, 1.1],
+            [0.1, 0.9],
+            [2.0, 3.0],
+            [2.2, 3.1],
+            [1.9, 2.8]
+        ];
+        let y = [0, 0, 0, 1, 1, 1];
+        let good = knn(3).fit_model(x.view(), &y).unwrap();
+        let json = serde_json::to_value(&good).unwrap();
+        for (key, value) in [
+            ("k", serde_json::json!(0)),
+            ("k", serde_json::json!(7)),
+            ("y_index", serde_json::json!([0, 0, 0, 1, 1, 5])),
+            ("n_features", serde_json::json!(3)),
+        ] {
+            let mut bad = json.clone();
+            bad[key] = value;
+            let bad: KnnModel = serde_json::from_value(bad).unwrap();
+            assert!(
+                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
+                "{key}"
+            );
+            assert!(bad.kneighbors(x.view()).is_err(), "{key}");
+        }
+        assert!(good.scores(x.view()).is_ok());
+    }
 
     fn knn(k: usize) -> Knn {
         KnnParams {

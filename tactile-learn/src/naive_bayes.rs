@@ -219,11 +219,36 @@ impl GaussianNbModel {
         self.epsilon
     }
 
+    /// A deserialized model is outside input: its arrays must fit together.
+    fn check_consistent(&self) -> Result<()> {
+        let k = self.classes.len();
+        let d = self.theta.ncols();
+        if self.theta.nrows() != k
+            || self.var.dim() != (k, d)
+            || self.log_norm.len() != k
+            || self.priors.len() != k
+        {
+            return Err(Error::shape(
+                "arrays of a fitted Gaussian NB (corrupt model file?)",
+                format!("{k} × {d} means and variances, {k} priors and norms"),
+                format!(
+                    "{:?} means, {:?} variances, {} priors, {} norms",
+                    self.theta.dim(),
+                    self.var.dim(),
+                    self.priors.len(),
+                    self.log_norm.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Joint log-likelihood `log π_c + log p(x | c)`, samples × classes.
     ///
     /// # Errors
     /// [`Error::ShapeMismatch`], [`Error::NonFinite`].
     pub fn joint_log_likelihood(&self, x: ArrayView2<'_, f64>) -> Result<Array2<f64>> {
+        self.check_consistent()?;
         check_predict_input(x, self.theta.ncols())?;
         let k = self.classes.len();
         let mut out = Array2::zeros((x.nrows(), k));
@@ -301,6 +326,43 @@ mod tests {
     use ndarray::array;
     use proptest::prelude::*;
     use tactile_core::testkit::{ClassifierChecks, check_classifier};
+
+    /// A model file is outside input: arrays that do not fit together are a typed error
+    /// at prediction time, never a panic (or an endless walk).
+    #[test]
+    fn corrupt_deserialized_model_is_an_error() {
+        let x = array![
+            [0.0, 1.0],
+            [0.2, 1.1],
+            [0.1, 0.9],
+            [2.0, 3.0],
+            [2.2, 3.1],
+            [1.9, 2.8]
+        ];
+        let y = [0, 0, 0, 1, 1, 1];
+        let good = gnb().fit_model(x.view(), &y).unwrap();
+        let json = serde_json::to_value(&good).unwrap();
+        for (pointer, value) in [
+            (
+                "/log_norm",
+                serde_json::json!({"v": 1, "dim": [1], "data": [0.0]}),
+            ),
+            (
+                "/theta",
+                serde_json::json!({"v": 1, "dim": [1, 2], "data": [0.0, 0.0]}),
+            ),
+        ] {
+            let mut bad = json.clone();
+            *bad.pointer_mut(pointer).expect("field of the model") = value;
+            let bad: GaussianNbModel = serde_json::from_value(bad).unwrap();
+            assert!(
+                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
+                "{pointer}"
+            );
+            assert!(bad.predict(x.view()).is_err(), "{pointer}");
+        }
+        assert!(good.scores(x.view()).is_ok());
+    }
 
     fn gnb() -> GaussianNb {
         GaussianNbParams::default().check().unwrap()
