@@ -495,16 +495,23 @@ impl DecisionTreeModel {
         let mut best = 0;
         let mut stack = vec![(0usize, 0usize)];
         while let Some((id, d)) = stack.pop() {
+            let Some(node) = self.nodes.get(id) else {
+                continue;
+            };
             best = best.max(d);
-            if let Some(s) = &self.nodes[id].split {
-                stack.push((s.left, d + 1));
-                stack.push((s.right, d + 1));
+            if let Some(s) = &node.split {
+                // children follow their parent in preorder; a corrupt model file's
+                // backward links are not followed, so the walk always ends
+                for child in [s.left, s.right] {
+                    if child > id {
+                        stack.push((child, d + 1));
+                    }
+                }
             }
         }
         best
     }
 
-    /// The leaf a row ends in.
     /// A deserialized model is outside input: the nodes must form a tree in preorder
     /// (children after their parent, inside the node list, so a walk ends), split on
     /// existing features, and count every class.
@@ -541,6 +548,7 @@ impl DecisionTreeModel {
         Ok(())
     }
 
+    /// The leaf a row ends in (on a model that passed [`Self::check_consistent`]).
     fn leaf(&self, row: ArrayView1<'_, f64>) -> usize {
         let mut id = 0;
         while let Some(s) = &self.nodes[id].split {
@@ -804,6 +812,7 @@ mod tests {
                 "{pointer}"
             );
             assert!(bad.predict(x.view()).is_err(), "{pointer}");
+            let _ = bad.depth(); // ends, even on the cyclic tree
         }
         assert!(good.scores(x.view()).is_ok());
     }
