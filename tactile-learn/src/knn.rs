@@ -15,19 +15,19 @@
 //! Complexity: fit O(n·d) (plus O(n·d² + d³) for Mahalanobis); prediction O(m·n·d) for `m`
 //! queries, with an O(n) partial selection per query. From 16 features on, the O(m·n·d)
 //! part is one matrix product (faer), which only pre-selects candidates: the reported
-//! neighbours and distances are always the exact ones (see `KnnModel::kneighbors`). Brute force is the right choice at the
-//! sizes of these papers (n ≤ ~10⁴); a k-d tree only pays off in low dimension with much more
-//! data.
+//! neighbours and distances are always the exact ones (see `KnnModel::kneighbors`). Brute
+//! force is the right choice at the sizes of these papers (n ≤ ~10⁴); a k-d tree only pays
+//! off in low dimension with much more data.
 
 use nalgebra::{DMatrix, SymmetricEigen};
 use ndarray::{Array2, ArrayView1, ArrayView2, Axis, Slice};
-
-use crate::linalg::gemm;
 use serde::{Deserialize, Serialize};
 use tactile_core::{
     Classifier, Error, FittedClassifier, ParamGuard, Registry, Result, ScoreKind, Scores,
     check_fit_input, check_predict_input,
 };
+
+use crate::linalg::gemm;
 
 /// Plain Euclidean distance `‖a − b‖₂`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
