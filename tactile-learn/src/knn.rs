@@ -842,5 +842,42 @@ mod tests {
                 prop_assert!((r.sum() - 1.0).abs() < 1e-12);
             }
         }
+
+        /// The product pre-selection never changes a neighbour: on random shapes (16 to 40
+        /// features, so it is used), offsets that make `‖q‖² + ‖t‖² − 2 q·t` cancel, grey-level
+        /// data with many exact ties, and every k, it agrees with the exact loop.
+        #[test]
+        fn preselection_agrees_with_the_exact_loop(
+            n in 1usize..60,
+            d in 16usize..40,
+            k_frac in 0.0f64..1.0,
+            offset in prop_oneof![Just(0.0), -1e4..1e4f64],
+            levels in prop_oneof![Just(None), (2u32..6).prop_map(Some)],
+            seed in 0u64..1000,
+        ) {
+            use rand::{RngExt, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut value = || match levels {
+                // few grey levels: many rows at exactly equal distances
+                Some(l) => offset + f64::from(rng.random_range(0..l)),
+                None => offset + rng.random_range(-1.0..1.0),
+            };
+            let train = Array2::from_shape_simple_fn((n, d), &mut value);
+            let queries = Array2::from_shape_simple_fn((7, d), &mut value);
+            let y: Vec<usize> = (0..n).map(|i| i % 2).collect();
+            let k = 1 + ((n - 1) as f64 * k_frac) as usize;
+            let m = knn(k).fit_model(train.view(), &y);
+            // one class only when n = 1: a typed error, nothing to compare
+            prop_assume!(m.is_ok());
+            let m = m.unwrap();
+            let mut buf = Vec::new();
+            let mut seen = 0;
+            m.for_each_nearest(queries.view(), |r, nb| {
+                m.nearest(queries.row(r), &mut buf);
+                assert_eq!(nb, &buf[..k], "query {r}");
+                seen += 1;
+            });
+            prop_assert_eq!(seen, 7);
+        }
     }
 }
