@@ -364,6 +364,14 @@ impl ImageDataset {
 /// # Errors
 /// [`Error::NonFinite`] with its row and column.
 pub fn check_finite(what: &str, x: ArrayView2<'_, f64>) -> Result<()> {
+    let fast = match x.as_slice_memory_order() {
+        Some(s) => all_finite(s),
+        None => x.iter().all(|v| v.is_finite()),
+    };
+    if fast {
+        return Ok(());
+    }
+    // the slow walk only to name the first offending cell (row-major order)
     for ((row, col), &value) in x.indexed_iter() {
         if !value.is_finite() {
             return Err(Error::NonFinite {
@@ -375,6 +383,22 @@ pub fn check_finite(what: &str, x: ArrayView2<'_, f64>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// True when no value is NaN or infinite: `v − v` is 0 for a finite `v` and NaN
+/// otherwise, summed in eight independent lanes so the scan vectorizes (the checks run on
+/// every fit and predict, on matrices of millions of values).
+#[allow(clippy::eq_op)] // `v - v` is the test itself, not a mistake
+fn all_finite(s: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = s.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v - v;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|v| v - v).sum();
+    acc.iter().sum::<f64>() + rest == 0.0
 }
 
 /// Check every label is below `n_classes`.
@@ -454,6 +478,28 @@ mod tests {
 
     fn names(n: usize) -> Vec<String> {
         (0..n).map(|i| format!("c{i}")).collect()
+    }
+
+    #[test]
+    fn check_finite_names_the_first_bad_cell_in_any_layout() {
+        let mut x = Array2::from_shape_fn((5, 11), |(r, c)| (r * 11 + c) as f64 * 1e300);
+        assert!(check_finite("x", x.view()).is_ok(), "large but finite");
+        x[[3, 9]] = f64::INFINITY;
+        x[[4, 2]] = f64::NAN;
+        let at = |v: ArrayView2<'_, f64>| match check_finite("x", v) {
+            Err(Error::NonFinite { row, col, .. }) => Some((row, col)),
+            _ => None,
+        };
+        assert_eq!(at(x.view()), Some((3, 9)));
+        // transposed: contiguous in memory, row-major order of the view decides
+        assert_eq!(at(x.t()), Some((2, 4)));
+        // strided (every other column): the fallback scan
+        let odd = x.slice_axis(Axis(1), ndarray::Slice::new(1, None, 2));
+        assert_eq!(at(odd), Some((3, 4)));
+        let even = x.slice_axis(Axis(1), ndarray::Slice::new(0, None, 2));
+        assert_eq!(at(even), Some((4, 1)));
+        assert_eq!(at(Array2::<f64>::zeros((0, 3)).view()), None);
+        assert!(all_finite(&[0.0; 7]) && !all_finite(&[0.0, 0.0, f64::NEG_INFINITY]));
     }
 
     #[test]
