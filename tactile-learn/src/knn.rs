@@ -20,7 +20,7 @@
 //! off in low dimension with much more data.
 
 use nalgebra::{DMatrix, SymmetricEigen};
-use ndarray::{Array2, ArrayView1, ArrayView2, Axis, Slice};
+use ndarray::{Array2, ArrayView1, ArrayView2, Axis, CowArray, Ix2, Slice};
 use serde::{Deserialize, Serialize};
 use tactile_core::{
     Classifier, Error, FittedClassifier, ParamGuard, Registry, Result, ScoreKind, Scores,
@@ -300,10 +300,12 @@ impl KnnModel {
         Ok(())
     }
 
-    fn queries(&self, x: ArrayView2<'_, f64>) -> Array2<f64> {
+    /// The queries in the space of the stored training rows (whitened for Mahalanobis;
+    /// borrowed, not copied, for Euclidean).
+    fn queries<'a>(&self, x: ArrayView2<'a, f64>) -> CowArray<'a, f64, Ix2> {
         match &self.whitening {
-            None => x.to_owned(),
-            Some(w) => x.dot(&w.t()),
+            None => CowArray::from(x),
+            Some(w) => CowArray::from(x.dot(&w.t())),
         }
     }
 
@@ -563,6 +565,12 @@ mod tests {
                     rows += 1;
                 });
                 assert_eq!(rows, 90);
+                // a strided view of the queries (borrowed, not copied) gives the same
+                let every_other = queries.slice_axis(Axis(0), Slice::new(0, None, 2));
+                assert_eq!(
+                    m.kneighbors(every_other).unwrap(),
+                    m.kneighbors(every_other.to_owned().view()).unwrap()
+                );
                 let first = &m
                     .kneighbors(queries.slice_axis(Axis(0), Slice::from(0..1)))
                     .unwrap()[0];
