@@ -378,13 +378,19 @@ impl KnnModel {
     /// move the `k` smallest to the front, sorted by `(distance, index)`.
     fn nearest(&self, q: ArrayView1<'_, f64>, buf: &mut Vec<(f64, usize)>) {
         buf.clear();
-        buf.extend(
-            self.train
-                .rows()
-                .into_iter()
-                .enumerate()
-                .map(|(i, t)| (sq_dist(q, t), i)),
-        );
+        match (q.as_slice(), self.train.as_slice()) {
+            // the common case, contiguous query and training rows: plain slices
+            (Some(qs), Some(ts)) if !qs.is_empty() => {
+                for (i, t) in ts.chunks_exact(qs.len()).enumerate() {
+                    buf.push((sq_dist_slices(qs, t), i));
+                }
+            }
+            _ => {
+                for (i, t) in self.train.rows().into_iter().enumerate() {
+                    buf.push((sq_dist(q, t), i));
+                }
+            }
+        }
         select_k(buf, self.k);
     }
 }
@@ -399,9 +405,14 @@ const BLOCK_ENTRIES: usize = 1 << 20;
 /// Exact squared Euclidean distance, summed in feature order.
 fn sq_dist(a: ArrayView1<'_, f64>, b: ArrayView1<'_, f64>) -> f64 {
     match (a.as_slice(), b.as_slice()) {
-        (Some(a), Some(b)) => a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>(),
+        (Some(a), Some(b)) => sq_dist_slices(a, b),
         _ => a.iter().zip(&b).map(|(u, v)| (u - v) * (u - v)).sum(),
     }
+}
+
+/// [`sq_dist`] on slices (the same sum, in the same order).
+fn sq_dist_slices(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>()
 }
 
 /// Move the `k` smallest `(distance, index)` pairs (`1 ≤ k ≤ len`) to the front, sorted.

@@ -303,9 +303,9 @@ fn train_once(p: &MlpParams, x: ArrayView2<'_, f64>, y1h: &Array2<f64>, seed: u6
             let reg = p.alpha / mf;
             gemm(hidden.t(), d2.view(), &mut w.grad.w2.view_mut());
             w.grad.w2.scaled_add(reg, &net.w2);
-            // column sums: k calls instead of one per row (k = 10, rows = 200)
-            for (g, col) in w.grad.b2.iter_mut().zip(d2.columns()) {
-                *g = col.sum();
+            w.grad.b2.fill(0.0);
+            for r in d2.rows() {
+                w.grad.b2 += &r;
             }
             let mut d1 = w.d1.slice_axis_mut(Axis(0), Slice::from(0..m));
             gemm(d2.view(), net.w2.t(), &mut d1);
