@@ -158,6 +158,12 @@ impl HwError {
     /// assert!(e.partial_frames().is_empty());
     /// ```
     pub fn partial_frames(&self) -> &[Frame] {
+        self.progress().unwrap_or(&[])
+    }
+
+    /// The frames of an error raised mid-action (the variants that carry progress), or
+    /// `None` for an error raised before or outside an action.
+    fn progress(&self) -> Option<&[Frame]> {
         match self {
             HwError::Transport { partial, .. }
             | HwError::Protocol { partial, .. }
@@ -165,8 +171,8 @@ impl HwError {
             | HwError::Timeout { partial, .. }
             | HwError::DeviceError { partial, .. }
             | HwError::TravelLimit { partial, .. }
-            | HwError::NoContact { partial, .. } => partial,
-            _ => &[],
+            | HwError::NoContact { partial, .. } => Some(partial),
+            _ => None,
         }
     }
 
@@ -238,21 +244,9 @@ impl HwError {
         action: &Action,
         trial: u32,
     ) -> tactile_core::Error {
-        // the variants that carry progress are exactly the ones raised mid-action
-        let mid_action = matches!(
-            self,
-            HwError::Transport { .. }
-                | HwError::Protocol { .. }
-                | HwError::Disconnected { .. }
-                | HwError::Timeout { .. }
-                | HwError::DeviceError { .. }
-                | HwError::TravelLimit { .. }
-                | HwError::NoContact { .. }
-        );
-        if !mid_action {
+        let Some(frames) = self.progress().map(<[Frame]>::to_vec) else {
             return self.into();
-        }
-        let frames = self.partial_frames().to_vec();
+        };
         let reason = self.to_string();
         tactile_core::Error::Interrupted {
             reason,

@@ -332,33 +332,18 @@ mod tests {
     /// at prediction time, never a panic (or an endless walk).
     #[test]
     fn corrupt_deserialized_model_is_an_error() {
-        let x = array![
-            [0.0, 1.0],
-            [0.2, 1.1],
-            [0.1, 0.9],
-            [2.0, 3.0],
-            [2.2, 3.1],
-            [1.9, 2.8]
-        ];
-        let y = [0, 0, 0, 1, 1, 1];
+        let (x, y) = crate::test_support::two_blobs();
         let good = kde(Bandwidth::Silverman, true)
             .fit_model(x.view(), &y)
             .unwrap();
-        let json = serde_json::to_value(&good).unwrap();
-        for (pointer, value) in [
-            ("/values", serde_json::json!([[[0.0], [1.0]]])),
-            ("/values/0/1", serde_json::json!([])),
-        ] {
-            let mut bad = json.clone();
-            *bad.pointer_mut(pointer).expect("field of the model") = value;
-            let bad: KdeNbModel = serde_json::from_value(bad).unwrap();
-            assert!(
-                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
-                "{pointer}"
-            );
-            assert!(bad.predict(x.view()).is_err(), "{pointer}");
-        }
-        assert!(good.scores(x.view()).is_ok());
+        crate::test_support::assert_corrupt_rejected(
+            &good,
+            &[
+                ("/values", serde_json::json!([[[0.0], [1.0]]])),
+                ("/values/0/1", serde_json::json!([])),
+            ],
+            |_, _| {},
+        );
     }
 
     fn kde(bandwidth: Bandwidth, exact: bool) -> KdeNb {

@@ -509,33 +509,21 @@ mod tests {
     /// at prediction time, never a panic (or an endless walk).
     #[test]
     fn corrupt_deserialized_model_is_an_error() {
-        let x = array![
-            [0.0, 1.0],
-            [0.2, 1.1],
-            [0.1, 0.9],
-            [2.0, 3.0],
-            [2.2, 3.1],
-            [1.9, 2.8]
-        ];
-        let y = [0, 0, 0, 1, 1, 1];
+        let (x, y) = crate::test_support::two_blobs();
         let good = knn(3).fit_model(x.view(), &y).unwrap();
-        let json = serde_json::to_value(&good).unwrap();
-        for (key, value) in [
-            ("k", serde_json::json!(0)),
-            ("k", serde_json::json!(7)),
-            ("y_index", serde_json::json!([0, 0, 0, 1, 1, 5])),
-            ("n_features", serde_json::json!(3)),
-        ] {
-            let mut bad = json.clone();
-            bad[key] = value;
-            let bad: KnnModel = serde_json::from_value(bad).unwrap();
-            assert!(
-                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
-                "{key}"
-            );
-            assert!(bad.kneighbors(x.view()).is_err(), "{key}");
-        }
-        assert!(good.scores(x.view()).is_ok());
+        crate::test_support::assert_corrupt_rejected(
+            &good,
+            &[
+                ("/k", serde_json::json!(0)),
+                ("/k", serde_json::json!(7)),
+                ("/y_index", serde_json::json!([0, 0, 0, 1, 1, 5])),
+                ("/n_features", serde_json::json!(3)),
+            ],
+            |bad, pointer| {
+                let (x, _) = crate::test_support::two_blobs();
+                assert!(bad.kneighbors(x.view()).is_err(), "{pointer}");
+            },
+        );
     }
 
     fn knn(k: usize) -> Knn {

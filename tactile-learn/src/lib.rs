@@ -12,6 +12,8 @@ pub mod naive_bayes;
 pub mod preprocessing;
 pub mod svm;
 pub mod synthetic;
+#[cfg(test)]
+mod test_support;
 
 pub use decision_tree::{Criterion, DecisionTree, DecisionTreeModel, DecisionTreeParams, Pruning};
 pub use error::{LearnError, Result};

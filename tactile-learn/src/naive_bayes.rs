@@ -331,37 +331,22 @@ mod tests {
     /// at prediction time, never a panic (or an endless walk).
     #[test]
     fn corrupt_deserialized_model_is_an_error() {
-        let x = array![
-            [0.0, 1.0],
-            [0.2, 1.1],
-            [0.1, 0.9],
-            [2.0, 3.0],
-            [2.2, 3.1],
-            [1.9, 2.8]
-        ];
-        let y = [0, 0, 0, 1, 1, 1];
+        let (x, y) = crate::test_support::two_blobs();
         let good = gnb().fit_model(x.view(), &y).unwrap();
-        let json = serde_json::to_value(&good).unwrap();
-        for (pointer, value) in [
-            (
-                "/log_norm",
-                serde_json::json!({"v": 1, "dim": [1], "data": [0.0]}),
-            ),
-            (
-                "/theta",
-                serde_json::json!({"v": 1, "dim": [1, 2], "data": [0.0, 0.0]}),
-            ),
-        ] {
-            let mut bad = json.clone();
-            *bad.pointer_mut(pointer).expect("field of the model") = value;
-            let bad: GaussianNbModel = serde_json::from_value(bad).unwrap();
-            assert!(
-                matches!(bad.scores(x.view()), Err(Error::ShapeMismatch { .. })),
-                "{pointer}"
-            );
-            assert!(bad.predict(x.view()).is_err(), "{pointer}");
-        }
-        assert!(good.scores(x.view()).is_ok());
+        crate::test_support::assert_corrupt_rejected(
+            &good,
+            &[
+                (
+                    "/log_norm",
+                    serde_json::json!({"v": 1, "dim": [1], "data": [0.0]}),
+                ),
+                (
+                    "/theta",
+                    serde_json::json!({"v": 1, "dim": [1, 2], "data": [0.0, 0.0]}),
+                ),
+            ],
+            |_, _| {},
+        );
     }
 
     fn gnb() -> GaussianNb {

@@ -138,8 +138,15 @@ fn class_index(rec: &Recording) -> Result<(usize, String)> {
 /// # Errors
 /// Descriptor errors.
 pub fn per_palpation_dataset(recs: &[Recording]) -> Result<TabularDataset> {
-    let d = PressureDescriptor::new(PressureMode::PerPosition { levels: 10 })?;
-    let fitted = d.fit(recs)?;
+    described(
+        PressureDescriptor::new(PressureMode::PerPosition { levels: 10 })?,
+        recs,
+    )
+}
+
+/// `recs` through `descriptor`, labelled by class with the physical object as group.
+fn described(descriptor: PressureDescriptor, recs: &[Recording]) -> Result<TabularDataset> {
+    let fitted = descriptor.fit(recs)?;
     let x = fitted.describe_all(recs)?;
     let mut y = Vec::with_capacity(recs.len());
     let mut groups = Vec::with_capacity(recs.len());
@@ -176,25 +183,13 @@ pub fn per_object_dataset(recs: &[Recording]) -> Result<TabularDataset> {
             r
         })
         .collect();
-    let d = PressureDescriptor::new(PressureMode::Full {
-        positions: 4,
-        levels: 10,
-    })?;
-    let fitted = d.fit(&merged)?;
-    let x = fitted.describe_all(&merged)?;
-    let mut y = Vec::new();
-    let mut groups = Vec::new();
-    for r in &merged {
-        let (c, g) = class_index(r)?;
-        y.push(c);
-        groups.push(g);
-    }
-    let labels = Labels::with_groups(
-        PAPER1_CLASSES.iter().map(|s| s.to_string()).collect(),
-        y,
-        groups,
-    )?;
-    Ok(TabularDataset::new(x, fitted.feature_names(), labels)?)
+    described(
+        PressureDescriptor::new(PressureMode::Full {
+            positions: 4,
+            levels: 10,
+        })?,
+        &merged,
+    )
 }
 
 fn reference_columns(reference: &serde_json::Value, entries: &[Entry]) -> ReferenceColumns {
