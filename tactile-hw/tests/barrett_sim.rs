@@ -8,7 +8,7 @@ use std::ops::ControlFlow;
 use tactile_core::{Action, Error, Gripper, Recording};
 use tactile_hw::barrett::materials::{FoamSample, foams, objects};
 use tactile_hw::barrett::primitives::{Configuration, Speed, Squeeze};
-use tactile_hw::barrett::{BarrettSim, BarrettSpec, joint};
+use tactile_hw::barrett::{BarrettSim, BarrettSimConfig, BarrettSpec, joint};
 
 fn foam(name: &str) -> FoamSample {
     let f = foams().into_iter().find(|f| f.name == name).unwrap();
@@ -169,9 +169,14 @@ fn a_thicker_block_is_touched_earlier() {
 #[test]
 fn a_memory_foam_is_still_compressed_at_the_next_squeeze() {
     // the second squeeze 30 s later: a V/GV foam is thinner (residual strain), so the
-    // opposite fingers touch it later; an RL foam has recovered
+    // opposite fingers touch it later; an RL foam has recovered (placed at the same spot
+    // both times, to isolate the memory)
     let onsets = |name: &str| {
-        let mut sim = BarrettSim::new(BarrettSpec::default(), 1).unwrap();
+        let still = BarrettSimConfig {
+            placement_mm: 0.0,
+            ..BarrettSimConfig::default()
+        };
+        let mut sim = BarrettSim::with_config(BarrettSpec::default(), still, 1).unwrap();
         sim.place(foam(name));
         let a = squeeze(Configuration::Opposite, Speed::Medium);
         sim.execute(&a).unwrap();
@@ -184,6 +189,30 @@ fn a_memory_foam_is_still_compressed_at_the_next_squeeze() {
     assert!(gv2 >= gv1 + 3, "memory foam: {gv1} -> {gv2}");
     let (rl1, rl2) = onsets("RL4040");
     assert_eq!(rl1, rl2, "RL recovers in 30 s");
+}
+
+#[test]
+fn each_squeeze_places_the_block_a_little_differently() {
+    // an RL foam recovers fully, so only the eye-placed offset moves the first contact
+    let onsets = |placement_mm: f64| {
+        let config = BarrettSimConfig {
+            placement_mm,
+            ..BarrettSimConfig::default()
+        };
+        let mut sim = BarrettSim::with_config(BarrettSpec::default(), config, 4).unwrap();
+        sim.place(foam("RL4040"));
+        let a = squeeze(Configuration::Opposite, Speed::Slow);
+        (0..6)
+            .map(|_| {
+                sim.execute(&a).unwrap();
+                sim.last_contact_step().unwrap()
+            })
+            .collect::<Vec<_>>()
+    };
+    let fixed = onsets(0.0);
+    assert!(fixed.iter().all(|o| *o == fixed[0]), "{fixed:?}");
+    let moved = onsets(4.0);
+    assert!(moved.iter().any(|o| *o != moved[0]), "{moved:?}");
 }
 
 #[test]

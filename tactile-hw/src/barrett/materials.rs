@@ -8,6 +8,7 @@
 //! | mislabels | N4072 behaves like ≈ 4.0 kPa (labelled 7.2); T1820 stiffer than its 2.0 kPa label (C: 3.0 kPa); RP50080 like RP2865 (6.5 kPa, labelled 8.0); their labels are kept as the datasets' ground truth | T §4.4 (Figure 4.17, Stoudek's measurements), R |
 //! | memory foams | V and GV types recover slowly after a squeeze: residual strain `r₀ ε e^{−t/τ}` with `r₀` 0.5, `τ` 20 s; other foams `r₀` 0.02, `τ` 0.5 s | T §2.3 ("return to their original dimensions very slowly"); numbers C |
 //! | objects | label, description, dimensions (mm); the blue cube is the blue die's material, the yellow cube the yellow sponge's; the YCB prism has three holes (the only non-homogeneous one) | T §2.3, Table 2.5 |
+//! | object materials | every Table 2.5 object is soft (T §2.3: "I am going to focus on soft objects"); the thesis gives no material data, so each gets an argued [`ObjectMaterial`] through the foams' compression law: PU sponge (yellow sponge, yellow cube) CV40 2.5 kPa, 22 kg/m³ (a car-wash sponge, like the softest T/RP foams); blue die foam (blue die, blue cube) 5.0 kPa, 30 kg/m³; white die 4.0 kPa, 28 kg/m³; pink die 3.0 kPa, 25 kg/m³; dark blue die 6.0 kPa, 35 kg/m³; Kinova cube a slow-recovering foam 3.5 kPa, 45 kg/m³; the YCB foam brick (YCB object 061, 50 × 75 × 50 mm, 28 g) 150 kg/m³ from that mass, 6.0 kPa, its holes ignored | C (chosen before any result was looked at; only the shared materials and the YCB mass come from T / the YCB set) |
 //! | lateral fit | the lateral configuration needs the smallest dimension ≤ 70 mm (the blue die 90 and the pink die 75 fall out) | T §2.2, §4.6, Table 2.5 footnote; R `objects_not_graspable_lateral` |
 //!
 //! | compression law | `σ(ε, ε̇) = CV40 · h(ε)/h(0.4) · (1 + c ln(ε̇/ε̇₀))` on loading, `(1 − η)` of it on unloading; `h(ε) = (1 − e^{−ε/0.05}) / (1 − ε/ε_D)` (elastic rise, plateau, densification) | shape: Gibson & Ashby, *Cellular Solids* (plateau + densification); `σ(0.4) = CV40` by CV40's definition (ISO 3386, T §2.3, §4.5) |
@@ -15,8 +16,8 @@
 //! | rate, hysteresis | `c` 0.05 (0.15 memory foams) per e-fold of strain rate, `ε̇₀` 0.01 /s; `η` 0.15 (0.35 memory foams) | C: flexible PU is mildly rate-sensitive, viscoelastic (memory) foam strongly |
 //!
 //! Stiffness and density act only through [`Foam::stress_kpa`] and [`Foam::residual_strain`]
-//! (the grasp simulator that uses them is not done yet: see the crate README); nothing here
-//! is read by a sensor model.
+//! (through [`super::sim::BarrettSim`]'s contact model); nothing here is read by a sensor
+//! model.
 //!
 //! ```
 //! use tactile_hw::barrett::materials::{foams, objects};
@@ -204,7 +205,52 @@ pub struct BarrettObject {
     pub same_material_as: Option<&'static str>,
     /// Through holes (the YCB prism's three).
     pub holes: u8,
+    /// What it is made of (module table: argued, Table 2.5 gives no material data).
+    pub material: ObjectMaterial,
 }
+
+/// The material of a Table 2.5 object: the thesis gives none, so these are argued choices
+/// (module table), acting through the same compression law as the foams.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ObjectMaterial {
+    /// Short name, e.g. `"PU sponge"`.
+    pub name: &'static str,
+    /// Compression stress at 40 %, kPa.
+    pub cv40_kpa: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Slow (memory-foam) recovery.
+    pub memory: bool,
+}
+
+impl ObjectMaterial {
+    /// The material as a [`Foam`] for the compression law (label = truth: no datasheet).
+    pub fn as_foam(&self, label: &'static str, dimensions_mm: [f64; 3]) -> Foam {
+        Foam {
+            name: label,
+            dimensions_mm,
+            density_label_kg_m3: self.density_kg_m3,
+            cv40_label_kpa: self.cv40_kpa,
+            cv40_true_kpa: self.cv40_kpa,
+            memory: self.memory,
+        }
+    }
+}
+
+/// Open-cell polyurethane sponge (the yellow sponge and the cube cut from it).
+pub const PU_SPONGE: ObjectMaterial = ObjectMaterial {
+    name: "PU sponge",
+    cv40_kpa: 2.5,
+    density_kg_m3: 22.0,
+    memory: false,
+};
+/// The blue foam die and the cube cut from it.
+pub const BLUE_DIE_FOAM: ObjectMaterial = ObjectMaterial {
+    name: "blue die foam",
+    cv40_kpa: 5.0,
+    density_kg_m3: 30.0,
+    memory: false,
+};
 
 impl BarrettObject {
     /// Largest smallest-dimension that still fits under the lateral fingers, mm (T §4.6).
@@ -222,27 +268,65 @@ impl BarrettObject {
 
 /// Table 2.5.
 pub fn objects() -> Vec<BarrettObject> {
-    let o = |label, description, d: f64, same, holes| BarrettObject {
+    let o = |label, description, d: f64, same, material| BarrettObject {
         label,
         description,
         dimensions_mm: [d; 3],
         same_material_as: same,
-        holes,
+        holes: 0,
+        material,
+    };
+    let foam = |name, cv40_kpa, density_kg_m3, memory| ObjectMaterial {
+        name,
+        cv40_kpa,
+        density_kg_m3,
+        memory,
     };
     vec![
-        o("kinova", "Kinova cube", 56.0, None, 0),
-        o("bdielcube", "Blue cube", 56.0, Some("bbdie"), 0),
-        o("yspongecube", "Yellow cube", 56.0, Some("yellowsponge"), 0),
-        o("bbdie", "Blue die", 90.0, Some("bdielcube"), 0),
-        o("germandie", "White die", 59.0, None, 0),
-        o("mpdie", "Pink die", 75.0, None, 0),
-        o("sbdie", "Darkblue die", 43.0, None, 0),
+        o(
+            "kinova",
+            "Kinova cube",
+            56.0,
+            None,
+            foam("Kinova cube foam", 3.5, 45.0, true),
+        ),
+        o("bdielcube", "Blue cube", 56.0, Some("bbdie"), BLUE_DIE_FOAM),
+        o(
+            "yspongecube",
+            "Yellow cube",
+            56.0,
+            Some("yellowsponge"),
+            PU_SPONGE,
+        ),
+        o("bbdie", "Blue die", 90.0, Some("bdielcube"), BLUE_DIE_FOAM),
+        o(
+            "germandie",
+            "White die",
+            59.0,
+            None,
+            foam("white die foam", 4.0, 28.0, false),
+        ),
+        o(
+            "mpdie",
+            "Pink die",
+            75.0,
+            None,
+            foam("pink die foam", 3.0, 25.0, false),
+        ),
+        o(
+            "sbdie",
+            "Darkblue die",
+            43.0,
+            None,
+            foam("dark blue die foam", 6.0, 35.0, false),
+        ),
         BarrettObject {
             label: "ycb",
             description: "YCB object (prism with three holes)",
             dimensions_mm: [75.0, 50.0, 50.0],
             same_material_as: None,
             holes: 3,
+            material: foam("YCB foam brick", 6.0, 150.0, false),
         },
         BarrettObject {
             label: "yellowsponge",
@@ -250,6 +334,7 @@ pub fn objects() -> Vec<BarrettObject> {
             dimensions_mm: [195.0, 135.0, 65.0],
             same_material_as: Some("yspongecube"),
             holes: 0,
+            material: PU_SPONGE,
         },
     ]
 }
@@ -334,11 +419,12 @@ mod tests {
         assert_eq!(o.len(), 9);
         assert_eq!(o.iter().filter(|o| o.holes > 0).count(), 1);
         for x in &o {
+            assert!(x.material.cv40_kpa > 0.0 && x.material.density_kg_m3 > 0.0);
             if let Some(m) = x.same_material_as {
-                assert!(
-                    o.iter()
-                        .any(|y| y.label == m && y.same_material_as == Some(x.label))
-                );
+                let y = o.iter().find(|y| y.label == m).unwrap();
+                assert_eq!(y.same_material_as, Some(x.label));
+                // the cubes were cut from the same material (T §2.3)
+                assert_eq!(y.material, x.material);
             }
         }
     }

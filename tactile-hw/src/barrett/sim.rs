@@ -32,7 +32,8 @@
 //! | samples | 11 per link; a sample's contact length the spacing (7 mm base link, 5.1 mm distal), at least `min_contact_mm` (5 mm) per link in contact (a rigid edge still loads a pad row) | C |
 //! | motor | breakaway (base) torque 1.8 N·m = 15 N at the fingertip (A₂ + A₃ = 120 mm); tip stall torque 0.75 N·m = 15 N × A₃ | D (BH8-series datasheet, "15 N active fingertip force", quoted from memory); the lever C |
 //! | densified foam | a finger with a sample at `ε_D` ([`Foam::densification_strain`]) is blocked: compacted foam is solid (the stress law itself caps at 0.99 `ε_D`, which would let a narrow fingertip poke through to the palm) | C (Gibson & Ashby: past densification the foam behaves as the solid) |
-//! | rigid objects | Table 2.5's dimensions as linear blocks of `rigid_modulus_kpa` (1 MPa); the YCB prism's holes are ignored (a solid prism); the two sponge objects are treated as rigid too (Table 2.5 gives no stiffness) | C |
+//! | objects | Table 2.5's dimensions as blocks of their [`super::materials::ObjectMaterial`] through the foams' compression law (the materials are argued: see [`super::materials`]); the YCB prism's holes are ignored (a solid prism) | T Table 2.5; materials C |
+//! | placement | a person sets the block in the open hand by eye, without a fixture: each squeeze places its centre uniformly within ±`placement_mm` (4 mm) of the nominal position across the squeeze axis (lateral: both palm axes; opposite: along the fingers' spread axis `x` and off-centre between the two sides along `y`), drawn from the simulator's seed and the trial number | C (the size of an eye-placed offset; chosen before any result was looked at) |
 //! | taxel threshold | 5 N/cm² on the raw values (half the range; the thesis's value is a script parameter it does not state) | C |
 //! | memory | between squeezes of one sample a residual strain [`Foam::residual_strain`] after `rest_s` (30 s) thins the block (`h (1 − r)`) | T §2.3 via [`super::materials`]; the rest C |
 //!
@@ -56,6 +57,8 @@
 //! ```
 
 use nalgebra::{Point3, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use tactile_core::{
     Action, Error, Frame, Gripper, JointSpec, ObjectId, PadSpec, Recording, Result, Sensor,
 };
@@ -135,8 +138,8 @@ pub struct BarrettSimConfig {
     pub samples_per_link: usize,
     /// Least contact length of a link in contact, mm.
     pub min_contact_mm: f64,
-    /// Young's modulus of the Table 2.5 objects, kPa.
-    pub rigid_modulus_kpa: f64,
+    /// Half-width of the uniform placement offset of a squeezed block, mm.
+    pub placement_mm: f64,
     /// Gap between the block and the palm in configuration 2, mm.
     pub lift_without_palm_mm: f64,
     /// Friction coefficient dragging an opposite-grasped block onto the palm.
@@ -159,7 +162,7 @@ impl Default for BarrettSimConfig {
             link_width_mm: 3.0 * (0.3f64 * 100.0).sqrt(),
             samples_per_link: 11,
             min_contact_mm: 5.0,
-            rigid_modulus_kpa: 1000.0,
+            placement_mm: 4.0,
             lift_without_palm_mm: 10.0,
             palm_friction: 0.5,
             rest_s: 30.0,
@@ -180,7 +183,6 @@ impl BarrettSimConfig {
             ("breakaway_nm", self.breakaway_nm),
             ("tip_stall_nm", self.tip_stall_nm),
             ("link_width_mm", self.link_width_mm),
-            ("rigid_modulus_kpa", self.rigid_modulus_kpa),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::param(n, v, "must be positive and finite"));
@@ -192,6 +194,7 @@ impl BarrettSimConfig {
             ("lift_without_palm_mm", self.lift_without_palm_mm),
             ("palm_friction", self.palm_friction),
             ("rest_s", self.rest_s),
+            ("placement_mm", self.placement_mm),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::param(n, v, "must be finite and >= 0"));
@@ -223,11 +226,14 @@ struct Block {
     top: f64,
     /// Half the link width, mm.
     reach: f64,
+    /// Placement offset of the block's centre, mm (x, y).
+    centre: [f64; 2],
 }
 
 impl Block {
     /// Indentation of `p` into the block from finger `k`'s side (0 when outside).
     fn indent(&self, k: usize, p: &Point3<f64>) -> f64 {
+        let p = Point3::new(p.x - self.centre[0], p.y - self.centre[1], p.z);
         // a link is `reach` wide: it touches when its edge is over the block
         if p.x.abs() >= self.half_x + self.reach {
             return 0.0;
@@ -292,6 +298,7 @@ pub struct BarrettSim {
     trial: u32,
     last_contact: Option<usize>,
     last_stop: Option<StopReason>,
+    seed: u64,
 }
 
 impl BarrettSim {
@@ -328,6 +335,7 @@ impl BarrettSim {
             trial: 0,
             last_contact: None,
             last_stop: None,
+            seed,
         })
     }
 
@@ -359,7 +367,7 @@ impl BarrettSim {
         &self.config
     }
 
-    fn block(&self, placed: &Placed, configuration: Configuration) -> Block {
+    fn block(&self, placed: &Placed, configuration: Configuration, centre: [f64; 2]) -> Block {
         let mut d = placed.dimensions_mm();
         d.sort_by(f64::total_cmp);
         let h = d[0] * (1.0 - self.residual);
@@ -376,6 +384,7 @@ impl BarrettSim {
                 z: [dw, dw + h],
                 top: dw + h,
                 reach,
+                centre,
             },
             c => {
                 let lift = if c.uses_palm() {
@@ -391,17 +400,31 @@ impl BarrettSim {
                     z: [dw + lift, dw + lift + d[1]],
                     top: dw + lift + d[1],
                     reach,
+                    centre,
                 }
             }
         }
     }
 
     /// Local stress at strain `e` and rate, kPa.
-    fn stress_kpa(placed: &Placed, modulus_kpa: f64, e: f64, rate: f64) -> Result<f64> {
+    fn stress_kpa(placed: &Placed, e: f64, rate: f64) -> Result<f64> {
         match placed {
             Placed::Foam(s) => s.foam.stress_kpa(s.cv40_kpa, s.density_kg_m3, e, rate),
-            Placed::Object(_) => Ok(modulus_kpa * e.max(0.0)),
+            Placed::Object(o) => {
+                let m = o.material;
+                m.as_foam(o.label, o.dimensions_mm)
+                    .stress_kpa(m.cv40_kpa, m.density_kg_m3, e, rate)
+            }
         }
+    }
+
+    /// The block centre's placement offset for trial `trial` (module table), mm.
+    fn placement(&self, trial: u32) -> [f64; 2] {
+        let mut rng = ChaCha8Rng::seed_from_u64(
+            self.seed ^ (u64::from(trial) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+        );
+        let w = self.config.placement_mm;
+        [0, 1].map(|_| w * (2.0 * rng.random::<f64>() - 1.0))
     }
 
     /// The sample points of finger `k`'s base and distal links and the joint axes.
@@ -467,7 +490,6 @@ impl BarrettSim {
             let d12 = deepest(&[0, 1]);
             [d3, d3, d12]
         };
-        let modulus = self.config.rigid_modulus_kpa;
         let w = self.config.link_width_mm;
         let mut out: [FingerContact; 3] = Default::default();
         for k in 0..3 {
@@ -507,7 +529,7 @@ impl BarrettSim {
                     if *d <= 0.0 {
                         continue;
                     }
-                    let sigma = Self::stress_kpa(placed, modulus, strain_of(*d), rate)?;
+                    let sigma = Self::stress_kpa(placed, strain_of(*d), rate)?;
                     let f_n = sigma * w * per_sample * 1e-3; // kPa × mm² = mN
                     let fv = normal * f_n;
                     force += f_n;
@@ -529,14 +551,15 @@ impl BarrettSim {
                     let d = block.indent(k, &p);
                     if d > 0.0 {
                         // kPa → N/cm² (1 N/cm² = 10 kPa)
-                        pad[c] = Self::stress_kpa(placed, modulus, strain_of(d), rate)? / 10.0;
+                        pad[c] = Self::stress_kpa(placed, strain_of(d), rate)? / 10.0;
                     }
                 }
             }
-            let solid = match placed {
-                Placed::Foam(s) => peak >= Foam::densification_strain(s.density_kg_m3),
-                Placed::Object(_) => false,
+            let density = match placed {
+                Placed::Foam(s) => s.density_kg_m3,
+                Placed::Object(o) => o.material.density_kg_m3,
             };
+            let solid = peak >= Foam::densification_strain(density);
             out[k] = FingerContact {
                 touching,
                 solid,
@@ -560,7 +583,10 @@ impl BarrettSim {
         let cells = &self.pad_specs[0].layout.cells;
         let under: Vec<bool> = cells
             .iter()
-            .map(|c| c.x_mm.abs() <= block.half_x && c.y_mm.abs() <= block.half_y)
+            .map(|c| {
+                (c.x_mm - block.centre[0]).abs() <= block.half_x
+                    && (c.y_mm - block.centre[1]).abs() <= block.half_y
+            })
             .collect();
         let area_cm2: f64 = cells
             .iter()
@@ -608,7 +634,11 @@ impl BarrettSim {
                 ),
             ));
         }
-        let block = self.block(&placed, squeeze.configuration);
+        let block = self.block(
+            &placed,
+            squeeze.configuration,
+            self.placement(self.trial),
+        );
         let dt = 1.0 / self.spec.publish_hz;
         let speed = squeeze.speed.rad_s();
         let idle = (self.config.idle_s * self.spec.publish_hz).round() as usize;
@@ -674,9 +704,13 @@ impl BarrettSim {
         }
         self.last_contact = first_contact;
         self.last_stop = reason;
-        if let Placed::Foam(s) = &placed {
-            self.residual = s.foam.residual_strain(peak_strain, self.config.rest_s);
-        }
+        self.residual = match &placed {
+            Placed::Foam(s) => s.foam.residual_strain(peak_strain, self.config.rest_s),
+            Placed::Object(o) => o
+                .material
+                .as_foam(o.label, o.dimensions_mm)
+                .residual_strain(peak_strain, self.config.rest_s),
+        };
         let trial = self.trial;
         self.trial += 1;
         Ok(Recording {
