@@ -79,14 +79,14 @@ pub fn prepare_output(opts: &ReproduceOptions, paper: &str) -> Result<(PathBuf, 
 /// Papers that have a reproduction in this version, and for the others why not.
 pub fn status(paper: u8) -> std::result::Result<(), &'static str> {
     match paper {
-        1 | 2 | 4 | 5 => Ok(()),
-        3 => Err("paper 3 (Barrett Hand, LSTM) is not implemented yet"),
+        1..=5 => Ok(()),
         _ => Err("there are five papers"),
     }
 }
 
 pub mod paper1;
 pub mod paper2;
+pub mod paper3;
 pub mod paper4;
 pub mod paper5;
 
@@ -99,6 +99,7 @@ pub fn run(paper: u8, opts: &ReproduceOptions) -> Result<Summary> {
     match paper {
         1 => paper1::run(opts),
         2 => paper2::run(opts),
+        3 => paper3::run(opts),
         4 => paper4::run(opts),
         5 => paper5::run(opts),
         p => Err(EvalError::Core(tactile_core::Error::unsupported(

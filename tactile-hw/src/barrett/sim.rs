@@ -25,7 +25,7 @@
 //! | quantity | value | source |
 //! |---|---|---|
 //! | lateral (3) block | lying on the palm, its smallest dimension `h` along the palm normal `z`; the fingers press its top face (`z = D_W + h`) towards the palm; only the part over the palm, inside the knuckles (`|x|, |y| < A_1 −` half the link width), is compressed — the overhang bends away; a sample's indentation is the lesser of its depths below the top face and behind the knuckle-side (`+y`) face the fingers come from | T §2.2, §3.2.2; the overhang and the nearest-face depth C |
-//! | opposite (1, 2) block | standing on the palm between F3 (`+y`) and F1/F2 (`−y`), `h` along `y` centred on the palm, the middle dimension along `z`, the largest along `x`; both sides squeeze it: a sample's strain is its own indentation plus the deepest one of the other side, over `h` | T §2.2 (Fig. 2.6a); placement C |
+//! | opposite (1, 2) block | standing on the palm between F3 (`+y`) and F1/F2 (`−y`), `h` along `y` centred on the palm, the middle dimension along `z`, the largest along `x`; both sides squeeze it: a sample's strain is its own indentation plus the deepest one of the other side, over `h`; a sample's indentation is the lesser of its depths behind its side's face and below the top face (a fingertip curling over a block shorter than the finger lands on the top) | T §2.2 (Fig. 2.6a); placement and the nearest-face depth C |
 //! | configuration 2 | the block is held `lift_without_palm_mm` (10 mm) above the palm (a top grasp from the arm): the palm pad is not loaded | T §2.2 footnote; the gap C |
 //! | palm pressure | lateral: the fingers' total normal force over the palm cells under the block (the foam spreads the load); opposite with palm: `μ` (0.5) × the squeeze force over those cells (the curling fingers drag the block onto the palm) | C |
 //! | link width | 3 × √0.3 cm² = 16.4 mm (the finger pad's three columns) | spec layout (C there) |
@@ -249,13 +249,15 @@ impl Block {
             if p.z < self.z[0] || p.z > self.z[1] {
                 return 0.0;
             }
-            // F3 (k = 2) presses the +y face, F1/F2 the −y face
+            // F3 (k = 2) presses the +y face, F1/F2 the −y face; a fingertip curling over
+            // a block shorter than the finger comes down on its top face instead: the
+            // indentation is the lesser depth (as in the lateral case)
             let d = if k == 2 {
                 self.h / 2.0 - p.y
             } else {
                 p.y + self.h / 2.0
             };
-            d.max(0.0)
+            d.min(self.z[1] - p.z).max(0.0)
         }
     }
 
