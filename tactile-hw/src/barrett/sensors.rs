@@ -211,6 +211,12 @@ impl BarrettPad {
         })
     }
 
+    /// Restart the cell noise from `seed`, keeping this pad's offsets, drift coefficients
+    /// and reversed cell (the same physical pad in a new recording session).
+    pub fn reseed_noise(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(mix(seed, 1000 + self.kind.index() as u64));
+    }
+
     /// Which pad.
     pub fn kind(&self) -> PadKind {
         self.kind
@@ -372,6 +378,12 @@ impl FingertipTorque {
             offsets,
             rng,
         })
+    }
+
+    /// Restart the noise from `seed`, keeping the sensors' offsets (the same sensors in a
+    /// new recording session).
+    pub fn reseed_noise(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(mix(seed, 1100));
     }
 
     /// One message: the true tip torques (N·m) of F1, F2, F3 while closing at

@@ -300,7 +300,8 @@ pub struct BarrettSim {
     trial: u32,
     last_contact: Option<usize>,
     last_stop: Option<StopReason>,
-    seed: u64,
+    /// Seed of the current session's placements.
+    session: u64,
 }
 
 impl BarrettSim {
@@ -337,8 +338,22 @@ impl BarrettSim {
             trial: 0,
             last_contact: None,
             last_stop: None,
-            seed,
+            session: seed,
         })
+    }
+
+    /// Start a new recording session on the same hand: the pads' and torque sensors' noise
+    /// and the placement offsets restart from `session_seed`, while everything physical of
+    /// the hand — per-cell offsets, drift coefficients, the reversed cell, the torque
+    /// offsets, all drawn from the seed of [`BarrettSim::new`] — stays. Use one simulator
+    /// seed per hand and one session seed per series of squeezes; simulators built with
+    /// different seeds are different hands.
+    pub fn new_session(&mut self, session_seed: u64) {
+        for p in &mut self.pads {
+            p.reseed_noise(session_seed);
+        }
+        self.torque.reseed_noise(session_seed);
+        self.session = session_seed;
     }
 
     /// Place a foam sample or an object in the hand (a fresh, fully recovered one).
@@ -423,7 +438,7 @@ impl BarrettSim {
     /// The block centre's placement offset for trial `trial` (module table), mm.
     fn placement(&self, trial: u32) -> [f64; 2] {
         let mut rng = ChaCha8Rng::seed_from_u64(
-            self.seed ^ (u64::from(trial) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            self.session ^ (u64::from(trial) + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15),
         );
         let w = self.config.placement_mm;
         [0, 1].map(|_| w * (2.0 * rng.random::<f64>() - 1.0))

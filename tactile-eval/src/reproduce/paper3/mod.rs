@@ -9,9 +9,12 @@
 //! datasets use — (1, 0.3), (1, 0.6), (1, 1.2), (3, 0.3), (3, 0.6); the blue and the pink
 //! die only in configuration 1 (they fall out of the lateral one) — and each Table 2.6 foam
 //! `measurements` times in (1, 0.3) and in (3, 0.3) (the thesis squeezed the foams at
-//! 0.3 rad/s only, §4.2.1). One physical sample per foam type, drawn within the datasheet's
-//! ±15 % (seeded), squeezed again and again as in the lab: memory foams carry their residual
-//! strain into the next squeeze, the block is placed by eye each time, the sensors drift.
+//! 0.3 rad/s only, §4.2.1). One physical hand for the whole run (its per-cell offsets, drift
+//! coefficients and reversed cell: [`BarrettSim::new_session`] per item and action restarts
+//! only the noise and the placements) and one physical sample per foam type, drawn within
+//! the datasheet's ±15 % (seeded), squeezed again and again as in the lab: memory foams
+//! carry their residual strain into the next squeeze, the block is placed by eye each time,
+//! the sensors drift.
 //!
 //! # The sequences (§2.4.1, §3.2.1)
 //! Each recording is truncated at first contact — the thesis clicked it by hand on the
@@ -462,8 +465,11 @@ pub fn simulate(protocol: &Protocol, seed: u64) -> Result<Library> {
                 let session = seed
                     .wrapping_mul(1_000_003)
                     .wrapping_add((*i as u64) * 16 + ai as u64);
+                // one physical hand for the whole run (its offsets, drift and reversed
+                // cell), a new session (noise, placements) per item and action
                 let mut sim =
-                    BarrettSim::new(BarrettSpec::default(), session).map_err(EvalError::Core)?;
+                    BarrettSim::new(BarrettSpec::default(), seed).map_err(EvalError::Core)?;
+                sim.new_session(session);
                 match item {
                     Item::Object(o) => sim.place((*o).clone()),
                     Item::Foam(s) => sim.place((*s).clone()),
