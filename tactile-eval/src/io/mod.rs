@@ -9,8 +9,12 @@
 //! | NumPy arrays + labels CSV | [`read_npy_dataset`], [`read_npy_info`] | — | `.npy` / `.npy.gz` |
 //! | per-sample labels | [`read_labels_csv`] | — | CSV with a header |
 //! | iCub grasp dataset | [`read_icub_dir`], [`read_icub_file`] | — | the author's text format |
+//! | Barrett recordings (paper 3), `.npz` | [`read_barrett_npz`] | [`write_barrett_npz`] | NumPy zip, layout in [`barrett_npz`] |
+//! | Barrett recordings (paper 3), ROS 1 bag | [`read_barrett_bag`], [`bag_topics`] | — | `#ROSBAG V2.0`, see [`rosbag`] |
 //!
-//! Every reader returns an [`EvalError::Format`] that names the file, the 1-based line (0 when
+//! The Barrett readers return their own [`BarrettReadError`] (missing key or topic, shape,
+//! dtype, length mismatch, truncated file, message layout, alignment; every variant names the
+//! file), which converts into [`EvalError`] with `?`. Every other reader returns an [`EvalError::Format`] that names the file, the 1-based line (0 when
 //! the format is not line-oriented) and what was expected, or an [`EvalError::Io`] with the
 //! path. Nothing is read silently wrong: NaN or infinite values, ragged rows, missing columns
 //! and unknown versions are errors. Every writer takes `force`: without it an existing file is
@@ -89,12 +93,23 @@ use tactile_core::{ImageDataset, Labels, SequenceDataset, TabularDataset};
 
 use crate::{EvalError, Result};
 
+pub mod barrett;
+pub mod barrett_npz;
 mod csv_table;
 mod export;
 mod format;
 mod icub;
 mod npy;
+pub mod rosbag;
 
+pub use barrett::{
+    AlignError, AlignOptions, AlignReport, BarrettReadError, BarrettResult, BarrettStreams,
+    GapPolicy, JointSample, RecordingMeta, Reference, TactileSample, align,
+};
+pub use barrett_npz::{
+    NpzKeys, NpzReadOptions, read_barrett_npz, read_barrett_npz_meta, read_barrett_npz_streams,
+    write_barrett_npz,
+};
 pub use csv_table::{ClassOrder, CsvOptions, LabelOptions, read_csv_table, read_labels_csv};
 pub use export::{ExportOptions, write_csv_table};
 pub use format::{
@@ -106,6 +121,9 @@ pub use icub::{
     read_icub_file,
 };
 pub use npy::{NpyInfo, NpyKind, NpyOptions, read_npy_dataset, read_npy_f64, read_npy_info};
+pub use rosbag::{
+    BagOptions, BagTopic, TimeSource, bag_topics, read_barrett_bag, read_barrett_bag_streams,
+};
 
 // For the intra-doc links of the module docs.
 #[allow(unused_imports)]
