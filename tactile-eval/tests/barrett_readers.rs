@@ -893,3 +893,32 @@ fn gripper_trait_is_what_the_sim_reports() {
     let joints: Vec<&str> = sim.joints().iter().map(|j| j.name.as_str()).collect();
     assert_eq!(joints, JOINT_NAMES);
 }
+
+#[test]
+fn the_writer_gives_the_same_bytes_every_time() {
+    let rec = sim_recording(8);
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.npz"), dir.path().join("b.npz"));
+    write_barrett_npz(&a, &rec, &NpzKeys::default(), false).unwrap();
+    write_barrett_npz(&b, &rec, &NpzKeys::default(), false).unwrap();
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}
+
+/// Not a test: writes `$TACTILE_NPZ_OUT` (a simulated squeeze) for a manual check with NumPy,
+/// and reads `$TACTILE_NPZ_IN` (a file NumPy wrote) if set. Run with `--ignored`.
+#[test]
+#[ignore = "manual NumPy interop check"]
+fn numpy_interop_files() {
+    if let Ok(out) = std::env::var("TACTILE_NPZ_OUT") {
+        write_barrett_npz(&out, &sim_recording(3), &NpzKeys::default(), true).unwrap();
+    }
+    if let Ok(inp) = std::env::var("TACTILE_NPZ_IN") {
+        let (rec, rep) = read_barrett_npz(&inp, &NpzReadOptions::default()).unwrap();
+        println!(
+            "read {} frames, first {:?}, palm[0] {:?}, report {rep:?}",
+            rec.frames.len(),
+            rec.frames[0].time_s,
+            &rec.frames[1].pads[0].values[..3]
+        );
+    }
+}

@@ -3,7 +3,7 @@
 //!
 //! The thesis (`../shared/papers/002_15507d4e1328afba.txt`, §3.1) converts every `.bag` into
 //! an `.npz` "of `.npy` files, each containing and named after one of the saved variables",
-//! but its code repository (reference [10], folder `BarrettHand/`) is not among the stored
+//! but its code repository (the thesis's reference 10, folder `BarrettHand/`) is not among the stored
 //! sources, so the real key names are **unknown**. This module defines the layout below;
 //! [`NpzKeys`] renames every key, so a thesis file with other names can be read once its
 //! names are known.
@@ -430,7 +430,12 @@ pub fn write_barrett_npz(
         }
         e => BarrettReadError::io(path, std::io::Error::other(e)),
     };
-    let mut w = NpzWriter::new_compressed(BufWriter::new(file));
+    // Deflate, as `np.savez_compressed`; zip's timestamps are its fixed default (1980), so
+    // the same recording always gives the same bytes.
+    let zip_options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .large_file(false);
+    let mut w = NpzWriter::new_with_options(BufWriter::new(file), zip_options);
     w.add_array(keys.joint_time.as_str(), &jt)
         .map_err(write_err)?;
     w.add_array(keys.joint_position.as_str(), &jp)
