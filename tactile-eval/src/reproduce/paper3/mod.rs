@@ -241,11 +241,11 @@ impl Protocol {
             hidden: 64,
             dense: 64,
             batch_size: 32,
-            epochs_classes: 60,
-            epochs_intervals: 60,
-            epochs_regression: 100,
+            epochs_classes: 150,
+            epochs_intervals: 150,
+            epochs_regression: 150,
             adam_lr: 3e-3,
-            sgd_lr: 3e-3,
+            sgd_lr: 1e-2,
             only: Vec::new(),
         }
     }
@@ -255,9 +255,9 @@ impl Protocol {
         Self {
             hidden: 32,
             dense: 32,
-            epochs_classes: 30,
-            epochs_intervals: 30,
-            epochs_regression: 50,
+            epochs_classes: 80,
+            epochs_intervals: 80,
+            epochs_regression: 80,
             ..Self::paper()
         }
     }
@@ -1115,14 +1115,21 @@ pub fn run_dataset(
                 loss: RegressionLoss::SmoothL1 { beta: 1.0 },
             };
             let model = params.check().map_err(EvalError::Core)?;
-            let fitted = model.fit_lstm(&xtr, &ytr).map_err(EvalError::Core)?;
+            // the targets are standardised on the training set and the predictions mapped
+            // back (module docs: chosen on the development seed; the raw hPa targets left the
+            // SGD fit near the mean)
+            let (mu, sd) = crate::metrics::mean_std(&ytr);
+            let sd = if sd > 0.0 { sd } else { 1.0 };
+            let ztr: Vec<f64> = ytr.iter().map(|y| (y - mu) / sd).collect();
+            let fitted = model.fit_lstm(&xtr, &ztr).map_err(EvalError::Core)?;
             let final_loss = fitted.loss_curve().last().copied().unwrap_or(f64::NAN);
-            let ptr = fitted.predict(&xtr).map_err(EvalError::Core)?;
+            let back = |z: Vec<f64>| -> Vec<f64> { z.into_iter().map(|z| mu + sd * z).collect() };
+            let ptr = back(fitted.predict(&xtr).map_err(EvalError::Core)?);
             let train_mae = crate::metrics::mae(&ytr, &ptr)?;
             let (idx, y, p) = if ds.val.is_empty() {
                 (&ds.train, ytr.clone(), ptr.clone())
             } else {
-                let pva = fitted.predict(&xva).map_err(EvalError::Core)?;
+                let pva = back(fitted.predict(&xva).map_err(EvalError::Core)?);
                 (&ds.val, yva, pva)
             };
             let m = crate::metrics::mae(&y, &p)?;
