@@ -9,6 +9,7 @@ pub mod kde_nb;
 pub mod kmeans;
 pub mod knn;
 mod linalg;
+mod vmath;
 pub mod lstm;
 pub mod mlp;
 pub mod naive_bayes;

@@ -43,6 +43,33 @@ pub(crate) fn gemm(a: ArrayView2<'_, f64>, b: ArrayView2<'_, f64>, c: &mut Array
     general_mat_mul(1.0, &a, &b, 0.0, c);
 }
 
+/// `c ← c + a·b`: as [`gemm`], accumulating into `c` (the LSTM adds each step's recurrent
+/// product to that step's precomputed input projection).
+pub(crate) fn gemm_add(
+    a: ArrayView2<'_, f64>,
+    b: ArrayView2<'_, f64>,
+    c: &mut ArrayViewMut2<'_, f64>,
+) {
+    let (r, k) = c.dim();
+    if let (Some(fa), Some(fb), Some(s)) = (
+        faer_view(a.view()),
+        faer_view(b.view()),
+        c.view_mut().into_slice(),
+    ) {
+        matmul(
+            MatMut::from_row_major_slice_mut(s, r, k),
+            Accum::Add,
+            fa,
+            fb,
+            1.0,
+            Par::Seq,
+        );
+        clear_upper_state();
+        return;
+    }
+    general_mat_mul(1.0, &a, &b, 1.0, c);
+}
+
 /// `g ← xᵀx` (s × s for x of n × s), of which only the lower triangle (diagonal included)
 /// is written when x is contiguous: faer's triangular product does half the work of
 /// [`gemm`]. Strided inputs take ndarray's full product. Read `g[[i, j]]` for `i ≥ j` only.
@@ -99,6 +126,26 @@ pub(crate) fn clear_upper_state() {
 mod tests {
     use super::*;
     use ndarray::{Array2, Axis, Slice};
+
+    #[test]
+    fn gemm_add_accumulates_for_contiguous_and_strided_operands() {
+        let a = Array2::from_shape_fn((9, 6), |(i, j)| ((i * 7 + j) % 5) as f64 - 2.0);
+        let b = Array2::from_shape_fn((6, 8), |(i, j)| ((i + 3 * j) % 7) as f64 * 0.5);
+        let c0 = Array2::from_shape_fn((9, 8), |(i, j)| (i * 8 + j) as f64 * 0.125);
+        let want = &c0 + &a.dot(&b);
+        let mut got = c0.clone();
+        gemm_add(a.view(), b.view(), &mut got.view_mut());
+        assert_eq!(got, want);
+        let mut got = c0.clone();
+        let at = a.t().to_owned();
+        gemm_add(at.t(), b.view(), &mut got.view_mut());
+        assert_eq!(got, want);
+        let wide = Array2::from_shape_fn((9, 12), |(i, j)| (i + j) as f64);
+        let strided = wide.slice_axis(Axis(1), Slice::new(0, None, 2));
+        let mut got = c0.clone();
+        gemm_add(strided.view(), b.view(), &mut got.view_mut());
+        assert_eq!(got, &c0 + &strided.dot(&b));
+    }
 
     #[test]
     fn gemm_matches_ndarray_for_contiguous_transposed_and_strided_operands() {

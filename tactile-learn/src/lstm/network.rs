@@ -30,7 +30,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use crate::linalg::gemm;
+use crate::linalg::{gemm, gemm_add};
+use crate::vmath::{sigmoid, tanh};
 
 /// Weights of the whole network, in Keras's layout (see the module docs).
 ///
@@ -196,9 +197,10 @@ impl LstmWeights {
         let mut out = Array2::zeros((sequences.len(), dims.k));
         let mut order: Vec<usize> = (0..sequences.len()).collect();
         order.sort_by_key(|&i| std::cmp::Reverse(sequences[i].nrows()));
+        let (mut packed, mut fw) = (Packed::default(), Forward::default());
         for chunk in order.chunks(batch.max(1)) {
-            let packed = Packed::new(sequences, chunk);
-            let fw = forward(dims, &flat, &packed);
+            packed.fill(sequences, chunk);
+            forward_into(dims, &flat, &packed, &mut fw);
             for (j, &i) in chunk.iter().enumerate() {
                 out.row_mut(i).assign(
                     &ArrayView2::from_shape((chunk.len(), dims.k), &fw.out[..])
@@ -212,41 +214,49 @@ impl LstmWeights {
 }
 
 /// A batch packed time-major without padding (see the module docs).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Packed {
     /// Length of each sequence, descending.
     pub lens: Vec<usize>,
     /// `offset[t]`: first row of step `t`; `offset[T]` = total rows `N`.
     pub offset: Vec<usize>,
-    /// `N × C` frames, row-major.
+    /// `N × C` frames, row-major (the buffer may be longer: it is reused across batches).
     pub x: Vec<f64>,
 }
 
 impl Packed {
     /// Pack `sequences[idx[j]]`; `idx` must be sorted by length, longest first.
     pub fn new(sequences: &[Array2<f64>], idx: &[usize]) -> Self {
-        let lens: Vec<usize> = idx.iter().map(|&i| sequences[i].nrows()).collect();
+        let mut p = Self::default();
+        p.fill(sequences, idx);
+        p
+    }
+
+    /// [`Packed::new`] into this batch's buffers (grown when needed, never shrunk).
+    pub fn fill(&mut self, sequences: &[Array2<f64>], idx: &[usize]) {
+        self.lens.clear();
+        self.lens.extend(idx.iter().map(|&i| sequences[i].nrows()));
+        let lens = &self.lens;
         debug_assert!(lens.windows(2).all(|w| w[0] >= w[1]));
         let c = sequences[idx[0]].ncols();
         let t_max = lens[0];
-        let mut offset = Vec::with_capacity(t_max + 1);
+        self.offset.clear();
         let mut n_total = 0;
         for t in 0..t_max {
-            offset.push(n_total);
+            self.offset.push(n_total);
             n_total += lens.iter().take_while(|&&l| l > t).count();
         }
-        offset.push(n_total);
-        let mut x = vec![0.0; n_total * c];
+        self.offset.push(n_total);
+        let x = grown(&mut self.x, n_total * c);
         for (j, &i) in idx.iter().enumerate() {
             let s = sequences[i].as_standard_layout();
             for (t, row) in s.rows().into_iter().enumerate() {
-                let r = offset[t] + j;
+                let r = self.offset[t] + j;
                 for (dst, &v) in x[r * c..(r + 1) * c].iter_mut().zip(row.iter()) {
                     *dst = v;
                 }
             }
         }
-        Self { lens, offset, x }
     }
 
     pub fn n_seq(&self) -> usize {
@@ -266,7 +276,18 @@ impl Packed {
     }
 }
 
-/// What the backward pass needs from the forward pass.
+/// The first `n` values of `v`, growing it (with zeros) when it is shorter; the values
+/// already there are kept, so a caller must write before it reads.
+fn grown(v: &mut Vec<f64>, n: usize) -> &mut [f64] {
+    if v.len() < n {
+        v.resize(n, 0.0);
+    }
+    &mut v[..n]
+}
+
+/// What the backward pass needs from the forward pass. The big buffers are reused from
+/// batch to batch ([`forward_into`]), so they may be longer than the batch.
+#[derive(Debug, Default)]
 pub(crate) struct Forward {
     /// `N × 4H` gate activations `[i | f | g | o]`.
     gates: Vec<f64>,
@@ -280,8 +301,17 @@ pub(crate) struct Forward {
     last: Vec<f64>,
     /// `B × D` relu outputs of the first linear layer.
     dense: Vec<f64>,
-    /// `B × K` outputs.
+    /// `B × K` outputs (exactly this long).
     pub out: Vec<f64>,
+}
+
+/// The backward pass's own buffers, reused from batch to batch.
+#[derive(Debug, Default)]
+pub(crate) struct BackwardScratch {
+    /// `N × 4H` gate pre-activation gradients.
+    dz: Vec<f64>,
+    /// `N × H` `h_{t-1}` of every row (zero at `t = 0`).
+    h_prev: Vec<f64>,
 }
 
 fn view(s: &[f64], r: usize, c: usize) -> ArrayView2<'_, f64> {
@@ -299,65 +329,109 @@ fn mm(a: ArrayView2<'_, f64>, b: ArrayView2<'_, f64>, c: &mut [f64]) {
     gemm(a, b, &mut view_mut(c, r, k));
 }
 
-#[inline]
-fn sigmoid(z: f64) -> f64 {
-    if z >= 0.0 {
-        1.0 / (1.0 + (-z).exp())
-    } else {
-        let e = z.exp();
-        e / (1.0 + e)
+/// `c ← c + a·b` on slices.
+fn mm_add(a: ArrayView2<'_, f64>, b: ArrayView2<'_, f64>, c: &mut [f64]) {
+    let (r, k) = (a.nrows(), b.ncols());
+    gemm_add(a, b, &mut view_mut(c, r, k));
+}
+
+/// Run `f` compiled for AVX2 + FMA where the CPU has them (4 lanes instead of SSE2's 2 in
+/// the gate loops; no FMA contraction, so the numbers are the same either way).
+#[inline(always)]
+fn vectorized<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(f);
+    }
+    f()
+}
+
+/// One row of one step: gate activations in place of `z` (`4H`, pre-activations in), the
+/// new cell state `c`, `tanh(c)` and the hidden state from the previous cell state `cp`.
+/// Branch-free, so the loop over the `H` units vectorizes.
+#[inline(always)]
+fn gate_row(z: &mut [f64], cp: &[f64], c: &mut [f64], tc: &mut [f64], hid: &mut [f64]) {
+    let h = cp.len();
+    let (zi, rest) = z.split_at_mut(h);
+    let (zf, rest) = rest.split_at_mut(h);
+    let (zg, zo) = rest.split_at_mut(h);
+    let (zo, c, tc, hid) = (&mut zo[..h], &mut c[..h], &mut tc[..h], &mut hid[..h]);
+    for q in 0..h {
+        let (i, f, g, og) = (
+            sigmoid(zi[q]),
+            sigmoid(zf[q]),
+            tanh(zg[q]),
+            sigmoid(zo[q]),
+        );
+        zi[q] = i;
+        zf[q] = f;
+        zg[q] = g;
+        zo[q] = og;
+        let cv = f * cp[q] + i * g;
+        let t = tanh(cv);
+        c[q] = cv;
+        tc[q] = t;
+        hid[q] = og * t;
     }
 }
 
 /// Forward pass of a packed batch with flat parameters `p`.
+#[cfg(test)]
 pub(crate) fn forward(dims: Dims, p: &[f64], b: &Packed) -> Forward {
+    let mut fw = Forward::default();
+    forward_into(dims, p, b, &mut fw);
+    fw
+}
+
+/// [`forward`] into reused buffers.
+pub(crate) fn forward_into(dims: Dims, p: &[f64], b: &Packed, fw: &mut Forward) {
+    vectorized(
+        #[inline(always)]
+        || forward_lanes(dims, p, b, fw),
+    );
+}
+
+#[inline(always)]
+fn forward_lanes(dims: Dims, p: &[f64], b: &Packed, fw: &mut Forward) {
     let Dims { c, h, d, k } = dims;
     let [w, u, bias, w1, b1, w2, b2] = dims.split(p);
     let (n, bs, g4) = (b.n_rows(), b.n_seq(), 4 * h);
-    let mut gates = vec![0.0; n * g4];
-    mm(view(&b.x, n, c), view(w, c, g4), &mut gates);
-    let mut cell = vec![0.0; n * h];
-    let mut tanh_cell = vec![0.0; n * h];
-    let mut hidden = vec![0.0; n * h];
-    let mut rec = vec![0.0; bs * g4];
+    let gates = grown(&mut fw.gates, n * g4);
+    // the input projection of every step at once, plus the bias
+    mm(view(&b.x, n, c), view(w, c, g4), gates);
+    for row in gates.chunks_exact_mut(g4) {
+        for (zv, bv) in row.iter_mut().zip(bias) {
+            *zv += bv;
+        }
+    }
+    let cell = grown(&mut fw.cell, n * h);
+    let tanh_cell = grown(&mut fw.tanh_cell, n * h);
+    let hidden = grown(&mut fw.hidden, n * h);
+    let zero = vec![0.0; h];
     for t in 0..b.steps() {
         let (o, nt) = (b.offset[t], b.n_at(t));
+        let z = &mut gates[o * g4..(o + nt) * g4];
+        // rows of step t - 1 end at o: the previous states are before the current ones
+        let (cell_done, cell_now) = cell.split_at_mut(o * h);
+        let (hidden_done, hidden_now) = hidden.split_at_mut(o * h);
+        let op = if t > 0 { b.offset[t - 1] } else { 0 };
         if t > 0 {
-            let op = b.offset[t - 1];
-            mm(view(&hidden[op * h..], nt, h), view(u, h, g4), &mut rec);
+            mm_add(view(&hidden_done[op * h..], nt, h), view(u, h, g4), z);
         }
+        let tc_now = &mut tanh_cell[o * h..(o + nt) * h];
         for j in 0..nt {
-            let r = o + j;
-            let z = &mut gates[r * g4..(r + 1) * g4];
-            for (zv, bv) in z.iter_mut().zip(bias) {
-                *zv += bv;
-            }
-            if t > 0 {
-                for (zv, rv) in z.iter_mut().zip(&rec[j * g4..(j + 1) * g4]) {
-                    *zv += rv;
-                }
-            }
-            let (zi, rest) = z.split_at_mut(h);
-            let (zf, rest) = rest.split_at_mut(h);
-            let (zg, zo) = rest.split_at_mut(h);
-            let prev = if t > 0 {
-                Some(b.offset[t - 1] + j)
+            let cp = if t > 0 {
+                &cell_done[(op + j) * h..(op + j + 1) * h]
             } else {
-                None
+                &zero[..]
             };
-            for q in 0..h {
-                let (i, f, g, og) = (sigmoid(zi[q]), sigmoid(zf[q]), zg[q].tanh(), sigmoid(zo[q]));
-                zi[q] = i;
-                zf[q] = f;
-                zg[q] = g;
-                zo[q] = og;
-                let cp = prev.map_or(0.0, |pr| cell[pr * h + q]);
-                let cv = f * cp + i * g;
-                let tc = cv.tanh();
-                cell[r * h + q] = cv;
-                tanh_cell[r * h + q] = tc;
-                hidden[r * h + q] = og * tc;
-            }
+            gate_row(
+                &mut z[j * g4..(j + 1) * g4],
+                cp,
+                &mut cell_now[j * h..(j + 1) * h],
+                &mut tc_now[j * h..(j + 1) * h],
+                &mut hidden_now[j * h..(j + 1) * h],
+            );
         }
     }
     let mut last = vec![0.0; bs * h];
@@ -379,14 +453,34 @@ pub(crate) fn forward(dims: Dims, p: &[f64], b: &Packed) -> Forward {
             *v += bv;
         }
     }
-    Forward {
-        gates,
-        cell,
-        tanh_cell,
-        hidden,
-        last,
-        dense,
-        out,
+    fw.last = last;
+    fw.dense = dense;
+    fw.out = out;
+}
+
+/// One row of one step of BPTT: the gate pre-activation gradients `dz` (`4H`) from the
+/// gates `gt` (`4H`), `tanh(c)`, the previous cell state `cp`, the hidden-state gradient
+/// `dh`, and the cell-state gradient `dc` (in: from step t + 1; out: to step t - 1).
+#[inline(always)]
+fn delta_row(gt: &[f64], tc: &[f64], cp: &[f64], dh: &[f64], dc: &mut [f64], dz: &mut [f64]) {
+    let h = cp.len();
+    let (gi, rest) = gt.split_at(h);
+    let (gf, rest) = rest.split_at(h);
+    let (gg, go) = rest.split_at(h);
+    let (dzi, rest) = dz.split_at_mut(h);
+    let (dzf, rest) = rest.split_at_mut(h);
+    let (dzg, dzo) = rest.split_at_mut(h);
+    let (go, tc, dh, dc, dzo) = (&go[..h], &tc[..h], &dh[..h], &mut dc[..h], &mut dzo[..h]);
+    for q in 0..h {
+        let (i, f, g, og) = (gi[q], gf[q], gg[q], go[q]);
+        let t = tc[q];
+        let dhv = dh[q];
+        let dcv = dc[q] + dhv * og * (1.0 - t * t);
+        dzi[q] = dcv * g * i * (1.0 - i);
+        dzf[q] = dcv * cp[q] * f * (1.0 - f);
+        dzg[q] = dcv * i * (1.0 - g * g);
+        dzo[q] = dhv * t * og * (1.0 - og);
+        dc[q] = dcv * f;
     }
 }
 
@@ -398,6 +492,23 @@ pub(crate) fn backward(
     fw: &Forward,
     d_out: &[f64],
     grad: &mut [f64],
+    scratch: &mut BackwardScratch,
+) {
+    vectorized(
+        #[inline(always)]
+        || backward_lanes(dims, p, b, fw, d_out, grad, scratch),
+    );
+}
+
+#[inline(always)]
+fn backward_lanes(
+    dims: Dims,
+    p: &[f64],
+    b: &Packed,
+    fw: &Forward,
+    d_out: &[f64],
+    grad: &mut [f64],
+    scratch: &mut BackwardScratch,
 ) {
     let Dims { c, h, d, k } = dims;
     let [_, u, _, w1, _, w2, _] = dims.split(p);
@@ -430,45 +541,40 @@ pub(crate) fn backward(
     mm(view(&d_dense, bs, d), view(w1, h, d).t(), &mut d_last);
 
     // back through time
-    let mut dz = vec![0.0; n * g4];
+    let dz = grown(&mut scratch.dz, n * g4);
     let mut dh = vec![0.0; bs * h];
     let mut dc = vec![0.0; bs * h];
-    let mut dh_rec = vec![0.0; bs * h];
+    let zero = vec![0.0; h];
     for t in (0..b.steps()).rev() {
         let (o, nt) = (b.offset[t], b.n_at(t));
         let n_next = if t + 1 < b.steps() { b.n_at(t + 1) } else { 0 };
         // sequences whose last step is t take the head's gradient and a zero cell gradient
         dh[n_next * h..nt * h].copy_from_slice(&d_last[n_next * h..nt * h]);
         dc[n_next * h..nt * h].fill(0.0);
+        let op = if t > 0 { b.offset[t - 1] } else { 0 };
         for j in 0..nt {
             let r = o + j;
-            let gt = &fw.gates[r * g4..(r + 1) * g4];
-            let dzr = &mut dz[r * g4..(r + 1) * g4];
-            let prev = if t > 0 {
-                Some(b.offset[t - 1] + j)
+            let cp = if t > 0 {
+                &fw.cell[(op + j) * h..(op + j + 1) * h]
             } else {
-                None
+                &zero[..]
             };
-            for q in 0..h {
-                let (i, f, g, og) = (gt[q], gt[h + q], gt[2 * h + q], gt[3 * h + q]);
-                let tc = fw.tanh_cell[r * h + q];
-                let dhv = dh[j * h + q];
-                let dcv = dc[j * h + q] + dhv * og * (1.0 - tc * tc);
-                let cp = prev.map_or(0.0, |pr| fw.cell[pr * h + q]);
-                dzr[q] = dcv * g * i * (1.0 - i);
-                dzr[h + q] = dcv * cp * f * (1.0 - f);
-                dzr[2 * h + q] = dcv * i * (1.0 - g * g);
-                dzr[3 * h + q] = dhv * tc * og * (1.0 - og);
-                dc[j * h + q] = dcv * f;
-            }
+            delta_row(
+                &fw.gates[r * g4..(r + 1) * g4],
+                &fw.tanh_cell[r * h..(r + 1) * h],
+                cp,
+                &dh[j * h..(j + 1) * h],
+                &mut dc[j * h..(j + 1) * h],
+                &mut dz[r * g4..(r + 1) * g4],
+            );
         }
         if t > 0 {
-            mm(view(&dz[o * g4..], nt, g4), view(u, h, g4).t(), &mut dh_rec);
-            dh[..nt * h].copy_from_slice(&dh_rec[..nt * h]);
+            // ∂L/∂h_{t-1} of the sequences still running at t
+            mm(view(&dz[o * g4..], nt, g4), view(u, h, g4).t(), &mut dh);
         }
     }
     // the products over all steps at once
-    mm(view(&b.x, n, c).t(), view(&dz, n, g4), gw);
+    mm(view(&b.x, n, c).t(), view(dz, n, g4), gw);
     gb.fill(0.0);
     for row in dz.chunks_exact(g4) {
         for (g, v) in gb.iter_mut().zip(row) {
@@ -476,12 +582,13 @@ pub(crate) fn backward(
         }
     }
     // h_{t-1} for every row of step t ≥ 1 (zero at t = 0)
-    let mut h_prev = vec![0.0; n * h];
+    let h_prev = grown(&mut scratch.h_prev, n * h);
+    h_prev[..b.n_at(0) * h].fill(0.0);
     for t in 1..b.steps() {
         let (o, op, nt) = (b.offset[t], b.offset[t - 1], b.n_at(t));
         h_prev[o * h..(o + nt) * h].copy_from_slice(&fw.hidden[op * h..(op + nt) * h]);
     }
-    mm(view(&h_prev, n, h).t(), view(&dz, n, g4), gu);
+    mm(view(h_prev, n, h).t(), view(dz, n, g4), gu);
 }
 
 #[cfg(test)]
@@ -598,7 +705,7 @@ mod tests {
         let r: Vec<f64> = (0..4 * 3).map(|_| rng.random_range(-1.0..1.0)).collect();
         let fw = forward(dims, &p, &b);
         let mut g = vec![0.0; dims.len()];
-        backward(dims, &p, &b, &fw, &r, &mut g);
+        backward(dims, &p, &b, &fw, &r, &mut g, &mut BackwardScratch::default());
         let eps = 1e-5;
         let mut worst: f64 = 0.0;
         for i in 0..p.len() {

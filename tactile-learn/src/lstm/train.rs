@@ -15,7 +15,9 @@ use tactile_core::{
 use super::hyperparams::{
     Architecture, ClassWeight, Lstm, LstmRegressor, Optimizer, RegressionLoss,
 };
-use super::network::{Dims, LstmWeights, Packed, backward, forward};
+#[cfg(test)]
+use super::network::forward;
+use super::network::{BackwardScratch, Dims, Forward, LstmWeights, Packed, backward, forward_into};
 
 /// Optimiser state over the flat parameter vector.
 struct OptState {
@@ -195,15 +197,18 @@ fn train(
     let mut grad = vec![0.0; p.len()];
     let lens: Vec<usize> = sequences.iter().map(|s| s.nrows()).collect();
     let mut loss_curve = Vec::with_capacity(arch.epochs);
+    // buffers of the run, reused by every batch (no page faults per batch)
+    let (mut packed, mut fw) = (Packed::default(), Forward::default());
+    let mut scratch = BackwardScratch::default();
     for epoch in 0..arch.epochs {
         let batches = epoch_batches(&lens, arch.batch_size, &mut rng);
         let mut sum = 0.0;
         for idx in &batches {
-            let packed = Packed::new(sequences, idx);
-            let fw = forward(dims, &p, &packed);
+            packed.fill(sequences, idx);
+            forward_into(dims, &p, &packed, &mut fw);
             let mut d_out = vec![0.0; idx.len() * dims.k];
             sum += head.loss(idx, &fw.out, &mut d_out);
-            backward(dims, &p, &packed, &fw, &d_out, &mut grad);
+            backward(dims, &p, &packed, &fw, &d_out, &mut grad, &mut scratch);
             state.apply(&mut p, &grad);
         }
         let loss = sum / batches.len() as f64;
@@ -516,7 +521,15 @@ pub(crate) fn sgd_step_ce(
     let mut d_out = vec![0.0; idx.len() * dims.k];
     let loss = head.loss(&idx, &fw.out, &mut d_out);
     let mut g = vec![0.0; p.len()];
-    backward(dims, &p, &packed, &fw, &d_out, &mut g);
+    backward(
+        dims,
+        &p,
+        &packed,
+        &fw,
+        &d_out,
+        &mut g,
+        &mut BackwardScratch::default(),
+    );
     for (v, gv) in p.iter_mut().zip(&g) {
         *v -= lr * gv;
     }

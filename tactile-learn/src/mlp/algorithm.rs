@@ -23,6 +23,7 @@ use tactile_core::{
 
 use super::hyperparams::{Activation, Loss, Mlp, MlpParams, Output};
 use crate::linalg::gemm;
+use crate::vmath::exp_nonpositive;
 
 /// A contiguous row-major `rows × cols` matrix in a slice.
 #[derive(Clone, Copy, Debug)]
@@ -196,57 +197,6 @@ fn bias_activate(act: Activation, z: &mut [f64], b: &[f64]) {
         Activation::Tanh => each(z, b, f64::tanh),
         Activation::Logistic => each(z, b, |v| 1.0 / (1.0 + (-v).exp())),
     }
-}
-
-/// `e^x` for `x ≤ 0` (the softmax's shifted logits) in arithmetic that vectorizes, within
-/// 2 ulp of the correctly rounded value; NaN stays NaN, and below `-708` (where `e^x`
-/// would be subnormal) it returns `e^-708 ≈ 3.3e-308` instead.
-///
-/// `n = round(x / ln 2)` by the 1.5·2⁵² shifter, `r = x - n·ln 2` in two parts (fdlibm's
-/// split, exact for these `n`), `e^r` by its Taylor series to `r¹³` (truncation error
-/// below 2⁻⁶⁰ for `|r| ≤ ln 2 / 2`), times `2^n` built from its exponent bits. Plain
-/// multiplies and adds only, so every machine computes the same bits.
-#[inline(always)]
-fn exp_nonpositive(x: f64) -> f64 {
-    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
-    const SHIFT_BITS: u64 = 0x4338_0000_0000_0000;
-    // fdlibm's ln 2 = LN2_HI + LN2_LO; LN2_HI has 21 trailing zero bits, so n · LN2_HI is
-    // exact for |n| ≤ 1024
-    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
-    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-    // 1/k! for k = 13 down to 2
-    const C: [f64; 12] = [
-        1.0 / 6_227_020_800.0,
-        1.0 / 479_001_600.0,
-        1.0 / 39_916_800.0,
-        1.0 / 3_628_800.0,
-        1.0 / 362_880.0,
-        1.0 / 40_320.0,
-        1.0 / 5_040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        0.5,
-    ];
-    // a comparison, not max(): NaN must stay NaN
-    let x = if x < -708.0 { -708.0 } else { x };
-    let t = x * std::f64::consts::LOG2_E + SHIFT;
-    let n = t - SHIFT;
-    let r = (x - n * LN2_HI) - n * LN2_LO;
-    let mut p = C[0];
-    for c in &C[1..] {
-        p = p * r + c;
-    }
-    let p = (p * r + 1.0) * r + 1.0;
-    // t's low mantissa bits hold n; 2^n has the biased exponent n + 1023
-    let scale = f64::from_bits(
-        t.to_bits()
-            .wrapping_sub(SHIFT_BITS)
-            .wrapping_add(1023)
-            .wrapping_shl(52),
-    );
-    p * scale
 }
 
 /// `z ← output(z + b)` for every row of `z` (rows × `b.len()`).
@@ -1019,33 +969,6 @@ mod tests {
                 m.predict_proba(want.view()).unwrap()
             );
         }
-    }
-
-    #[test]
-    fn vectorizable_exp_is_within_two_ulp_of_libm() {
-        assert_eq!(exp_nonpositive(0.0), 1.0);
-        assert_eq!(exp_nonpositive(-0.0), 1.0);
-        assert!(exp_nonpositive(f64::NAN).is_nan());
-        let floor = exp_nonpositive(-708.0);
-        assert!((floor - (-708.0f64).exp()).abs() <= 2.0 * f64::EPSILON * floor);
-        assert_eq!(exp_nonpositive(f64::NEG_INFINITY), floor);
-        assert_eq!(exp_nonpositive(-1e300), floor);
-        let mut worst = 0.0f64;
-        // dense near 0 (where softmax values matter), then the whole range, and the
-        // points next to every multiple of ln 2 / 2 where the reduction switches n
-        let xs = (0..200_000)
-            .map(|i| -(i as f64) * 1e-5)
-            .chain((0..200_000).map(|i| -(i as f64) * 708.0 / 200_000.0))
-            .chain((0..2_000).flat_map(|i| {
-                let c = -(i as f64) * std::f64::consts::LN_2 / 2.0;
-                [c, c.next_up(), c.next_down()]
-            }));
-        for x in xs.filter(|x| *x <= 0.0 && *x >= -708.0) {
-            let want = x.exp();
-            let ulps = (exp_nonpositive(x) - want).abs() / (want * f64::EPSILON / 2.0);
-            worst = worst.max(ulps);
-        }
-        assert!(worst <= 2.0, "worst error {worst} ulp");
     }
 
     #[test]
