@@ -1,6 +1,7 @@
 //! One LSTM training epoch at the shapes of `../shared/peers/p3_lstm.py` (300 sequences of
-//! which 240 train, 107 channels, 200–1000 steps, batch 32, hidden 64, dense 64, 5 classes);
-//! Keras/TF CPU takes about 1.24 s per steady epoch on these shapes (peers README).
+//! which 240 train, 107 channels, 200–1000 steps, batch 32, hidden 64, dense 64, 5 classes),
+//! and inference (the forward pass only: class probabilities) of the same 240 sequences;
+//! the numbers beside Keras/TF's are in the crate README's LSTM section.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use ndarray::Array2;
@@ -42,6 +43,10 @@ fn bench(cr: &mut Criterion) {
         BenchmarkId::new("train_epoch", "240x107x200-1000_h64_b32"),
         |b| b.iter(|| clf.fit(&x, &y).unwrap()),
     );
+    let fitted = clf.fit(&x, &y).unwrap();
+    g.bench_function(BenchmarkId::new("infer", "240x107x200-1000_h64_b32"), |b| {
+        b.iter(|| fitted.scores(&x).unwrap())
+    });
     g.finish();
 }
 

@@ -226,6 +226,7 @@ pub(crate) struct Packed {
 
 impl Packed {
     /// Pack `sequences[idx[j]]`; `idx` must be sorted by length, longest first.
+    #[cfg(test)]
     pub fn new(sequences: &[Array2<f64>], idx: &[usize]) -> Self {
         let mut p = Self::default();
         p.fill(sequences, idx);
@@ -250,11 +251,12 @@ impl Packed {
         let x = grown(&mut self.x, n_total * c);
         for (j, &i) in idx.iter().enumerate() {
             let s = sequences[i].as_standard_layout();
-            for (t, row) in s.rows().into_iter().enumerate() {
+            let frames = s
+                .as_slice()
+                .unwrap_or_else(|| unreachable!("a standard-layout array is one slice"));
+            for (t, row) in frames.chunks_exact(c).enumerate() {
                 let r = self.offset[t] + j;
-                for (dst, &v) in x[r * c..(r + 1) * c].iter_mut().zip(row.iter()) {
-                    *dst = v;
-                }
+                x[r * c..(r + 1) * c].copy_from_slice(row);
             }
         }
     }
@@ -348,30 +350,32 @@ fn vectorized<R>(f: impl FnOnce() -> R) -> R {
 
 /// One row of one step: gate activations in place of `z` (`4H`, pre-activations in), the
 /// new cell state `c`, `tanh(c)` and the hidden state from the previous cell state `cp`.
-/// Branch-free, so the loop over the `H` units vectorizes.
+/// Each elementary function runs in its own simple loop over a contiguous block, which is
+/// what the loop vectorizer turns into SIMD code (one fused loop over the units stayed
+/// scalar).
 #[inline(always)]
 fn gate_row(z: &mut [f64], cp: &[f64], c: &mut [f64], tc: &mut [f64], hid: &mut [f64]) {
     let h = cp.len();
-    let (zi, rest) = z.split_at_mut(h);
-    let (zf, rest) = rest.split_at_mut(h);
+    let (zif, rest) = z.split_at_mut(2 * h);
     let (zg, zo) = rest.split_at_mut(h);
-    let (zo, c, tc, hid) = (&mut zo[..h], &mut c[..h], &mut tc[..h], &mut hid[..h]);
-    for q in 0..h {
-        let (i, f, g, og) = (
-            sigmoid(zi[q]),
-            sigmoid(zf[q]),
-            tanh(zg[q]),
-            sigmoid(zo[q]),
-        );
-        zi[q] = i;
-        zf[q] = f;
-        zg[q] = g;
-        zo[q] = og;
-        let cv = f * cp[q] + i * g;
-        let t = tanh(cv);
-        c[q] = cv;
-        tc[q] = t;
-        hid[q] = og * t;
+    for v in zif.iter_mut() {
+        *v = sigmoid(*v);
+    }
+    for v in zg.iter_mut() {
+        *v = tanh(*v);
+    }
+    for v in zo.iter_mut() {
+        *v = sigmoid(*v);
+    }
+    let (zi, zf) = zif.split_at(h);
+    for ((((cv, &cpv), &i), &f), &g) in c.iter_mut().zip(cp).zip(zi).zip(zf).zip(&*zg) {
+        *cv = f * cpv + i * g;
+    }
+    for (t, &cv) in tc.iter_mut().zip(&*c) {
+        *t = tanh(cv);
+    }
+    for ((hv, &og), &t) in hid.iter_mut().zip(&*zo).zip(&*tc) {
+        *hv = og * t;
     }
 }
 
