@@ -9,7 +9,6 @@ pub mod kde_nb;
 pub mod kmeans;
 pub mod knn;
 mod linalg;
-mod vmath;
 pub mod lstm;
 pub mod mlp;
 pub mod naive_bayes;
@@ -20,6 +19,7 @@ pub mod svm;
 pub mod synthetic;
 #[cfg(test)]
 mod test_support;
+mod vmath;
 
 pub use decision_tree::{Criterion, DecisionTree, DecisionTreeModel, DecisionTreeParams, Pruning};
 pub use emr::{Emr, EmrFit, EmrParams};

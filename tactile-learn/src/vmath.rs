@@ -95,7 +95,6 @@ fn reduce_nonpositive(x: f64) -> (f64, f64) {
     (q, scale)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,7 +22,12 @@
 //!
 //! **Cost** per batch of `N` valid steps in total: forward `2N·4H·(C + H)` flops in
 //! products (the input projection of all steps is one product, the recurrent one is one
-//! `n_t × H × 4H` product per step), backward about twice that; memory `N·(C + 12H)` values.
+//! `n_t × H × 4H` product per step, accumulated into that step's rows of the projection),
+//! backward about twice that (the weight gradients are one product each over all steps);
+//! memory `N·(C + 12H)` values, in buffers that a training run (or a prediction) allocates
+//! once and reuses for every batch. The gate functions are branch-free (`crate::vmath`),
+//! one simple loop per gate block, compiled for AVX2 where the CPU has it, so they
+//! vectorize; the products are about half of an epoch (crate README, LSTM section).
 
 use ndarray::{Array1, Array2, ArrayView2, ArrayViewMut2};
 use rand::{RngExt, SeedableRng};
@@ -709,7 +714,15 @@ mod tests {
         let r: Vec<f64> = (0..4 * 3).map(|_| rng.random_range(-1.0..1.0)).collect();
         let fw = forward(dims, &p, &b);
         let mut g = vec![0.0; dims.len()];
-        backward(dims, &p, &b, &fw, &r, &mut g, &mut BackwardScratch::default());
+        backward(
+            dims,
+            &p,
+            &b,
+            &fw,
+            &r,
+            &mut g,
+            &mut BackwardScratch::default(),
+        );
         let eps = 1e-5;
         let mut worst: f64 = 0.0;
         for i in 0..p.len() {
