@@ -656,6 +656,56 @@ mod tests {
     }
 
     #[test]
+    fn reused_buffers_give_the_same_bits_as_fresh_ones() {
+        // a long batch first leaves longer buffers with non-zero values behind; a shorter
+        // batch through them must not read any of it (h_prev's zero rows, c_{-1} = 0 ...)
+        let s = seqs();
+        let long: Vec<Array2<f64>> = (0..3)
+            .map(|i| Array2::from_shape_fn((9, 3), |(t, c)| ((t * 3 + c + i) as f64).sin()))
+            .collect();
+        let dims = Dims {
+            c: 3,
+            h: 5,
+            d: 4,
+            k: 3,
+        };
+        let p = LstmWeights::keras_init(dims, 5).flatten();
+        let r: Vec<f64> = (0..4 * 3).map(|i| (i as f64 * 0.3).cos()).collect();
+        let (mut packed, mut fw) = (Packed::default(), Forward::default());
+        let mut scratch = BackwardScratch::default();
+        let mut g = vec![0.0; dims.len()];
+        packed.fill(&long, &[0, 1, 2]);
+        forward_into(dims, &p, &packed, &mut fw);
+        backward(dims, &p, &packed, &fw, &r[..9], &mut g, &mut scratch);
+        let b = batch(&s);
+        let mut idx: Vec<usize> = (0..s.len()).collect();
+        idx.sort_by_key(|&i| std::cmp::Reverse(s[i].nrows()));
+        packed.fill(&s, &idx);
+        assert_eq!(packed.lens, b.lens);
+        forward_into(dims, &p, &packed, &mut fw);
+        backward(dims, &p, &packed, &fw, &r, &mut g, &mut scratch);
+        let fresh = forward(dims, &p, &b);
+        let mut g_fresh = vec![0.0; dims.len()];
+        backward(
+            dims,
+            &p,
+            &b,
+            &fresh,
+            &r,
+            &mut g_fresh,
+            &mut BackwardScratch::default(),
+        );
+        assert_eq!(fw.out, fresh.out);
+        assert_eq!(g, g_fresh);
+        // batches of two in `outputs` (buffers reused between them) agree with one batch
+        let w = LstmWeights::from_flat(dims, &p);
+        let (a, two) = (w.outputs(&s, 32), w.outputs(&s, 2));
+        for (x, y) in a.iter().zip(&two) {
+            assert!((x - y).abs() < 1e-14, "{x} vs {y}");
+        }
+    }
+
+    #[test]
     fn keras_init_is_orthogonal_with_unit_forget_bias() {
         let dims = Dims {
             c: 7,
