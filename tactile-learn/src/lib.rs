@@ -19,6 +19,7 @@ pub mod svm;
 pub mod synthetic;
 #[cfg(test)]
 mod test_support;
+mod vmath;
 
 pub use decision_tree::{Criterion, DecisionTree, DecisionTreeModel, DecisionTreeParams, Pruning};
 pub use emr::{Emr, EmrFit, EmrParams};
