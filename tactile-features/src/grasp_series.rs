@@ -40,7 +40,7 @@
 
 use ndarray::{Array2, ArrayView1, ArrayView2, Axis, Slice};
 use serde::{Deserialize, Serialize};
-use tactile_core::{Error, Result};
+use tactile_core::{Error, Recording, Result};
 
 /// Samples before contact the baseline averages (§3.2.1).
 pub const BASELINE_WINDOW: usize = 100;
@@ -396,6 +396,464 @@ pub fn total_pressure(
             (f, f / s)
         })
         .collect())
+}
+
+// ---------------------------------------------------------------------------------------
+// Contact onset from a whole recording (torques, joints, pads): `detect_contact`.
+// ---------------------------------------------------------------------------------------
+
+/// Where one finger's signals are in a [`Recording`]'s frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FingerChannels {
+    /// Index of the finger's base (proximal) joint in [`tactile_core::Frame::joint_positions`].
+    pub base_joint: usize,
+    /// Index of its fingertip torque in [`tactile_core::Frame::joint_torques`] (`None`: not measured).
+    pub tip_torque: Option<usize>,
+    /// Index of the pad on its distal link in [`tactile_core::Frame::pads`] (`None`: no pad).
+    pub pad: Option<usize>,
+}
+
+/// The channels [`detect_contact`] reads: one entry per finger, plus pads every finger's
+/// contact can load (a palm).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct HandLayout {
+    /// The fingers.
+    pub fingers: Vec<FingerChannels>,
+    /// Pads loaded by any finger's contact (the palm), indices into [`tactile_core::Frame::pads`].
+    pub shared_pads: Vec<usize>,
+}
+
+impl HandLayout {
+    /// The Barrett Hand BH8-282 as its ROS driver publishes it (paper 3): joints in
+    /// `/joint_states` order (F1 spread, base, tip; F2 spread, base, tip; F3 base, tip), the
+    /// efforts of the tips at 2, 5, 7, pads `palm, finger1, finger2, finger3`. Checked
+    /// against `tactile_hw::barrett` in `tests/onset_scoring.rs`.
+    pub fn barrett() -> Self {
+        let finger = |base_joint: usize, tip: usize, pad: usize| FingerChannels {
+            base_joint,
+            tip_torque: Some(tip),
+            pad: Some(pad),
+        };
+        Self {
+            fingers: vec![finger(1, 2, 1), finger(4, 5, 2), finger(6, 7, 3)],
+            shared_pads: vec![0],
+        }
+    }
+}
+
+/// Settings of [`detect_contact`] (defaults chosen on the Barrett simulator's development
+/// seeds; module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactParams {
+    /// Samples from the start of the motion that are free motion (the reference of every
+    /// channel), ≥ 4.
+    pub reference: usize,
+    /// Samples of the rest before the motion added to the pads' reference (the pads do not
+    /// feel the motion; more samples, a better noise estimate).
+    pub rest: usize,
+    /// A joint has moved when it is more than this from its first value, rad, ≥ 0.
+    pub motion_tol_rad: f64,
+    /// CUSUM allowance of a taxel, in noise levels, > 0.
+    pub pad_k: f64,
+    /// CUSUM alarm level of a taxel, in noise levels · samples, > 0.
+    pub pad_h: f64,
+    /// A taxel this many noise levels above its reference fires at once (a stiff object
+    /// loads the pad within a sample, and the hand may stop a few frames later), > 0.
+    pub pad_jump: f64,
+    /// Smallest noise level of a taxel, in the pad's unit, > 0.
+    pub pad_min_noise: f64,
+    /// CUSUM allowance of a fingertip torque, in noise levels, > 0.
+    pub torque_k: f64,
+    /// CUSUM alarm level of a fingertip torque, > 0.
+    pub torque_h: f64,
+    /// A fingertip torque this many noise levels above its reference fires at once, > 0.
+    pub torque_jump: f64,
+    /// Smallest noise level of a fingertip torque, N·m, > 0 (a quantised idle torque can
+    /// read one value throughout).
+    pub torque_min_noise_nm: f64,
+    /// A base joint stalls when its velocity falls below this fraction of the free-motion
+    /// velocity, in (0, 1) …
+    pub stall_fraction: f64,
+    /// … for this many consecutive samples, ≥ 1.
+    pub stall_hold: usize,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            reference: 40,
+            rest: 200,
+            motion_tol_rad: 1e-6,
+            pad_k: 2.0,
+            pad_h: 160.0,
+            pad_jump: 12.0,
+            pad_min_noise: 0.02,
+            torque_k: 1.0,
+            torque_h: 20.0,
+            torque_jump: 8.0,
+            torque_min_noise_nm: 0.0115,
+            stall_fraction: 0.5,
+            stall_hold: 3,
+        }
+    }
+}
+
+impl ContactParams {
+    fn check(&self) -> Result<()> {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let ok = self.reference >= 4
+            && self.motion_tol_rad.is_finite()
+            && self.motion_tol_rad >= 0.0
+            && pos(self.pad_k)
+            && pos(self.pad_h)
+            && pos(self.pad_jump)
+            && pos(self.torque_jump)
+            && pos(self.pad_min_noise)
+            && pos(self.torque_k)
+            && pos(self.torque_h)
+            && pos(self.torque_min_noise_nm)
+            && self.stall_fraction > 0.0
+            && self.stall_fraction < 1.0
+            && self.stall_hold >= 1;
+        if ok {
+            Ok(())
+        } else {
+            Err(Error::param(
+                "contact",
+                format!("{self:?}"),
+                "needs reference ≥ 4, stall_hold ≥ 1, stall_fraction in (0, 1), positive CUSUM settings and noise floors, motion_tol_rad ≥ 0",
+            ))
+        }
+    }
+}
+
+/// Which signal found the contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ContactCue {
+    /// A taxel rose: `pad` (index into [`tactile_core::Frame::pads`]), `cell`.
+    Taxel {
+        /// Pad index.
+        pad: usize,
+        /// Cell index.
+        cell: usize,
+    },
+    /// A fingertip torque rose (finger index into [`HandLayout::fingers`]).
+    TipTorque {
+        /// Finger index.
+        finger: usize,
+    },
+    /// A base joint slowed below [`ContactParams::stall_fraction`] of its free motion.
+    BaseStall {
+        /// Finger index.
+        finger: usize,
+    },
+}
+
+/// The first contact [`detect_contact`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ContactOnset {
+    /// The estimated first-contact frame (the thesis's `t0`).
+    pub step: usize,
+    /// The frame at which the detector was sure (≥ `step`; what an online detector would
+    /// have reported).
+    pub alarm_step: usize,
+    /// The signal that found it first.
+    pub cue: ContactCue,
+    /// The first frame of the closing motion.
+    pub motion_start: usize,
+}
+
+/// One-sided upward CUSUM over `x[from..]` standardised by `(mu, sigma)`: the first alarm
+/// `S_t = max(0, S_{t−1} + (x_t − mu)/sigma − k) > h`, as `(change, alarm)` with `change`
+/// the sample after the last `S = 0` before the alarm (the CUSUM's change-point estimate).
+/// A single value more than `jump` noise levels above `mu` fires at once (change = alarm =
+/// that sample).
+fn cusum_up(x: &[f64], from: usize, mu: f64, sigma: f64, k: f64, h: f64, jump: f64) -> Option<(usize, usize)> {
+    let inv = 1.0 / sigma;
+    let mut s = 0.0f64;
+    let mut start = from;
+    for (t, &v) in x.iter().enumerate().skip(from) {
+        let z = (v - mu) * inv;
+        if z > jump {
+            return Some((start.min(t), t));
+        }
+        s += z - k;
+        if s <= 0.0 {
+            s = 0.0;
+            start = t + 1;
+        } else if s > h {
+            return Some((start, t));
+        }
+    }
+    None
+}
+
+fn mean_sd(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    let v = x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, v.sqrt())
+}
+
+/// The first contact of a closing hand from what a real recording holds: fingertip
+/// torques, base-joint positions and pads (paper 3 §3.2.1 picked it by hand).
+///
+/// Per finger, three cues, each against its own free-motion reference (the first
+/// [`ContactParams::reference`] frames after the motion starts — the Barrett torque sensors
+/// idle at another level for every speed — plus, for the pads, the last
+/// [`ContactParams::rest`] frames of the rest before it):
+/// 1. every taxel of the finger's pad and of the shared pads: a one-sided CUSUM of its
+///    standardised rise (noise level: the pad's pooled reference deviation, at least
+///    [`ContactParams::pad_min_noise`]);
+/// 2. the fingertip torque: the same CUSUM (noise at least the quantisation's
+///    [`ContactParams::torque_min_noise_nm`]);
+/// 3. the base joint's velocity falling below [`ContactParams::stall_fraction`] of the
+///    free-motion velocity (the action's `speed_rad_per_s` times the frame period when
+///    given, else the reference's median velocity) for [`ContactParams::stall_hold`] frames:
+///    the TorqueSwitch blocking the base link.
+///
+/// The CUSUM cues give the change point (the sample after the statistic last left zero), the
+/// stall cue its first slow frame; the earliest cue of any finger wins.
+///
+/// Complexity: O(T · C) for T frames and C channels read.
+///
+/// # Errors
+/// [`Error::Empty`] for no frame or a layout without a finger; [`Error::ShapeMismatch`]
+/// for a layout index a frame does not have; [`Error::NonFinite`] (row = frame) for a NaN
+/// or infinite value read; [`Error::InvalidParam`] named `motion` when no base joint moves,
+/// `recording` when fewer than `reference + 1` frames follow the motion start, `contact`
+/// when no cue fires (no contact), and for bad settings or speed.
+pub fn detect_contact(
+    rec: &Recording,
+    layout: &HandLayout,
+    p: &ContactParams,
+    speed_rad_per_s: Option<f64>,
+) -> Result<ContactOnset> {
+    p.check()?;
+    if let Some(v) = speed_rad_per_s
+        && !(v.is_finite() && v > 0.0)
+    {
+        return Err(Error::param("speed_rad_per_s", v, "must be positive and finite"));
+    }
+    let n = rec.frames.len();
+    if n == 0 {
+        return Err(Error::Empty {
+            what: format!("recording of {}", rec.device),
+        });
+    }
+    if layout.fingers.is_empty() {
+        return Err(Error::Empty {
+            what: "finger list of the hand layout".into(),
+        });
+    }
+    let signals = Signals::gather(rec, layout)?;
+    // the motion starts at the first frame any base joint left its first value
+    let m = (0..n)
+        .find(|&t| {
+            signals
+                .base
+                .iter()
+                .any(|q| (q[t] - q[0]).abs() > p.motion_tol_rad)
+        })
+        .ok_or_else(|| {
+            Error::param(
+                "motion",
+                "none",
+                "no base joint moves in the recording: it is not a closing motion",
+            )
+        })?;
+    if n < m + p.reference + 1 {
+        return Err(Error::param(
+            "recording",
+            n,
+            format!(
+                "frames: the motion starts at frame {m}; at least {} frames are needed (the {}-frame free-motion reference and one more)",
+                m + p.reference + 1,
+                p.reference
+            ),
+        ));
+    }
+    let refr = m..m + p.reference;
+    let from = m + p.reference;
+    let mut best: Option<(usize, usize, ContactCue)> = None;
+    let mut offer = |change: usize, alarm: usize, cue: ContactCue| {
+        if best.is_none_or(|(c, _, _)| change < c) {
+            best = Some((change, alarm, cue));
+        }
+    };
+    // 1. taxels: the pads' reference includes the rest before the motion
+    let pad_ref = m.saturating_sub(p.rest)..m + p.reference;
+    for (&pad, cells) in signals.pad_ids.iter().zip(&signals.pads) {
+        let stats: Vec<(f64, f64)> = cells.iter().map(|c| mean_sd(&c[pad_ref.clone()])).collect();
+        let pooled = (stats.iter().map(|(_, s)| s * s).sum::<f64>() / stats.len() as f64).sqrt();
+        let sigma = pooled.max(p.pad_min_noise);
+        for (cell, (c, (mu, _))) in cells.iter().zip(&stats).enumerate() {
+            if let Some((change, alarm)) = cusum_up(c, from, *mu, sigma, p.pad_k, p.pad_h, p.pad_jump) {
+                offer(change, alarm, ContactCue::Taxel { pad, cell });
+            }
+        }
+    }
+    // 2. tip torques
+    for (finger, tau) in signals.torque.iter().enumerate() {
+        let Some(tau) = tau else { continue };
+        let (mu, sd) = mean_sd(&tau[refr.clone()]);
+        let sigma = sd.max(p.torque_min_noise_nm);
+        if let Some((change, alarm)) = cusum_up(tau, from, mu, sigma, p.torque_k, p.torque_h, p.torque_jump) {
+            offer(change, alarm, ContactCue::TipTorque { finger });
+        }
+    }
+    // 3. base stalls
+    let dt = if n > 1 {
+        (rec.frames[n - 1].time_s - rec.frames[0].time_s) / (n - 1) as f64
+    } else {
+        0.0
+    };
+    for (finger, q) in signals.base.iter().enumerate() {
+        let mut v0 = match speed_rad_per_s {
+            Some(s) if dt > 0.0 => s * dt,
+            _ => {
+                let mut v: Vec<f64> = (m + 1..m + p.reference).map(|t| q[t] - q[t - 1]).collect();
+                median(&mut v)
+            }
+        };
+        if v0 <= 0.0 {
+            // this finger did not close (or opened): no stall cue
+            continue;
+        }
+        v0 *= p.stall_fraction;
+        let mut run = 0;
+        for t in from..n {
+            if q[t] - q[t - 1] < v0 {
+                run += 1;
+                if run == p.stall_hold {
+                    let change = t + 1 - p.stall_hold;
+                    offer(change, t, ContactCue::BaseStall { finger });
+                    break;
+                }
+            } else {
+                run = 0;
+            }
+        }
+    }
+    let (step, alarm_step, cue) = best.ok_or_else(|| {
+        Error::param(
+            "contact",
+            "none",
+            "no taxel, fingertip torque or base joint left its free-motion level (no contact)",
+        )
+    })?;
+    Ok(ContactOnset {
+        step,
+        alarm_step,
+        cue,
+        motion_start: m,
+    })
+}
+
+/// The channels of one recording as time columns.
+struct Signals {
+    base: Vec<Vec<f64>>,
+    torque: Vec<Option<Vec<f64>>>,
+    pad_ids: Vec<usize>,
+    /// Per pad, per cell, the time column.
+    pads: Vec<Vec<Vec<f64>>>,
+}
+
+impl Signals {
+    fn gather(rec: &Recording, layout: &HandLayout) -> Result<Self> {
+        let n = rec.frames.len();
+        let first = &rec.frames[0];
+        let mut pad_ids: Vec<usize> = layout
+            .fingers
+            .iter()
+            .filter_map(|f| f.pad)
+            .chain(layout.shared_pads.iter().copied())
+            .collect();
+        pad_ids.sort_unstable();
+        pad_ids.dedup();
+        let need_j = layout.fingers.iter().map(|f| f.base_joint).max().unwrap_or(0) + 1;
+        let need_t = layout
+            .fingers
+            .iter()
+            .filter_map(|f| f.tip_torque)
+            .max()
+            .map_or(0, |t| t + 1);
+        let need_p = pad_ids.last().map_or(0, |p| p + 1);
+        let widths: Vec<usize> = pad_ids
+            .iter()
+            .map(|&p| first.pads.get(p).map_or(0, |r| r.values.len()))
+            .collect();
+        let mut base = vec![Vec::with_capacity(n); layout.fingers.len()];
+        let mut torque: Vec<Option<Vec<f64>>> = layout
+            .fingers
+            .iter()
+            .map(|f| f.tip_torque.map(|_| Vec::with_capacity(n)))
+            .collect();
+        let mut pads: Vec<Vec<Vec<f64>>> = widths
+            .iter()
+            .map(|&w| vec![Vec::with_capacity(n); w])
+            .collect();
+        let bad = |t: usize, col: usize, value: f64, what: &str| Error::NonFinite {
+            what: format!("{what} of the recording"),
+            row: t,
+            col,
+            value,
+        };
+        for (t, f) in rec.frames.iter().enumerate() {
+            if f.joint_positions.len() < need_j
+                || f.joint_torques.len() < need_t
+                || f.pads.len() < need_p
+            {
+                return Err(Error::shape(
+                    format!("frame {t} (joints, torques, pads) for the hand layout"),
+                    format!("at least ({need_j}, {need_t}, {need_p})"),
+                    format!(
+                        "({}, {}, {})",
+                        f.joint_positions.len(),
+                        f.joint_torques.len(),
+                        f.pads.len()
+                    ),
+                ));
+            }
+            for (k, fc) in layout.fingers.iter().enumerate() {
+                let q = f.joint_positions[fc.base_joint];
+                if !q.is_finite() {
+                    return Err(bad(t, fc.base_joint, q, "joint positions"));
+                }
+                base[k].push(q);
+                if let (Some(j), Some(col)) = (fc.tip_torque, torque[k].as_mut()) {
+                    let v = f.joint_torques[j];
+                    if !v.is_finite() {
+                        return Err(bad(t, j, v, "joint torques"));
+                    }
+                    col.push(v);
+                }
+            }
+            for ((&p, &w), cols) in pad_ids.iter().zip(&widths).zip(pads.iter_mut()) {
+                let vals = &f.pads[p].values;
+                if vals.len() != w {
+                    return Err(Error::shape(
+                        format!("cells of pad {p} in frame {t}"),
+                        w,
+                        vals.len(),
+                    ));
+                }
+                for (c, (&v, col)) in vals.iter().zip(cols.iter_mut()).enumerate() {
+                    if !v.is_finite() {
+                        return Err(bad(t, c, v, &format!("pad {p}")));
+                    }
+                    col.push(v);
+                }
+            }
+        }
+        Ok(Self {
+            base,
+            torque,
+            pad_ids,
+            pads,
+        })
+    }
 }
 
 #[cfg(test)]
