@@ -463,6 +463,11 @@ pub struct ContactParams {
     pub pad_jump: f64,
     /// Smallest noise level of a taxel, in the pad's unit, > 0.
     pub pad_min_noise: f64,
+    /// CUSUM allowance of a whole pad (the sum of its taxels' standardised rises over
+    /// √cells: a load spread over many cells, as on the palm under a block), > 0.
+    pub pad_sum_k: f64,
+    /// CUSUM alarm level of a whole pad, > 0.
+    pub pad_sum_h: f64,
     /// CUSUM allowance of a fingertip torque, in noise levels, > 0.
     pub torque_k: f64,
     /// CUSUM alarm level of a fingertip torque, > 0.
@@ -489,6 +494,8 @@ impl Default for ContactParams {
             pad_h: 160.0,
             pad_jump: 12.0,
             pad_min_noise: 0.02,
+            pad_sum_k: 1.5,
+            pad_sum_h: 80.0,
             torque_k: 1.0,
             torque_h: 20.0,
             torque_jump: 8.0,
@@ -508,6 +515,8 @@ impl ContactParams {
             && pos(self.pad_k)
             && pos(self.pad_h)
             && pos(self.pad_jump)
+            && pos(self.pad_sum_k)
+            && pos(self.pad_sum_h)
             && pos(self.torque_jump)
             && pos(self.pad_min_noise)
             && pos(self.torque_k)
@@ -537,6 +546,12 @@ pub enum ContactCue {
         pad: usize,
         /// Cell index.
         cell: usize,
+    },
+    /// A whole pad rose (the sum of its taxels' standardised rises), index into
+    /// [`tactile_core::Frame::pads`].
+    PadSum {
+        /// Pad index.
+        pad: usize,
     },
     /// A fingertip torque rose (finger index into [`HandLayout::fingers`]).
     TipTorque {
@@ -576,7 +591,7 @@ fn cusum_up(x: &[f64], from: usize, mu: f64, sigma: f64, k: f64, h: f64, jump: f
     for (t, &v) in x.iter().enumerate().skip(from) {
         let z = (v - mu) * inv;
         if z > jump {
-            return Some((start.min(t), t));
+            return Some((t, t));
         }
         s += z - k;
         if s <= 0.0 {
@@ -692,6 +707,19 @@ pub fn detect_contact(
             if let Some((change, alarm)) = cusum_up(c, from, *mu, sigma, p.pad_k, p.pad_h, p.pad_jump) {
                 offer(change, alarm, ContactCue::Taxel { pad, cell });
             }
+        }
+        // the whole pad: Σ (x − μ) / (σ √cells), standardised like one cell
+        let scale = 1.0 / (sigma * (cells.len() as f64).sqrt());
+        let mut sum = vec![0.0; n];
+        for (c, (mu, _)) in cells.iter().zip(&stats) {
+            for (acc, v) in sum.iter_mut().zip(c).skip(from) {
+                *acc += (v - mu) * scale;
+            }
+        }
+        if let Some((change, alarm)) =
+            cusum_up(&sum, from, 0.0, 1.0, p.pad_sum_k, p.pad_sum_h, f64::INFINITY)
+        {
+            offer(change, alarm, ContactCue::PadSum { pad });
         }
     }
     // 2. tip torques

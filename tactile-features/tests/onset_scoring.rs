@@ -14,7 +14,7 @@
 //!   held-out seed that fails when the detector degrades past the bounds in the module docs.
 
 use tactile_core::{Gripper, Recording};
-use tactile_features::grasp_series::{ContactParams, HandLayout, detect_contact};
+use tactile_features::grasp_series::{ContactCue, ContactParams, HandLayout, detect_contact};
 use tactile_hw::barrett::materials::{FoamSample, foams, objects};
 use tactile_hw::barrett::primitives::{Configuration, Speed, Squeeze};
 use tactile_hw::barrett::sim::{BarrettSim, Placed};
@@ -65,7 +65,19 @@ fn score(seeds: &[u64], p: &ContactParams, with_speed: bool) -> Vec<Scored> {
             let s = with_speed.then_some(rec.action.speed);
             let found = detect_contact(rec, &layout, p, s).ok();
             let error = found.map(|o| o.step as i64 - truth as i64);
-            if std::env::var("ONSET_DEBUG").is_ok() && error.is_none_or(|e| e < -EARLY || e > 100) {
+            if std::env::var("ONSET_DEBUG").is_ok_and(|v| v == "all") {
+                eprintln!(
+                    "ROW {} {} {foam} {:?} {:?}",
+                    configuration.id(),
+                    speed.rad_s(),
+                    error,
+                    found.map(|o| match o.cue {
+                        ContactCue::Taxel { pad, .. } => format!("pad{pad}"),
+                        ContactCue::PadSum { pad } => format!("sum{pad}"),
+                        c => format!("{c:?}"),
+                    })
+                );
+            } else if std::env::var("ONSET_DEBUG").is_ok() && error.is_none_or(|e| e < -EARLY || e > 100) {
                 eprintln!(
                     "{:?} {configuration:?} {speed:?} truth {truth} n {} -> {found:?}",
                     rec.object.as_ref().map(|o| o.class.clone()),
@@ -199,6 +211,8 @@ fn onset_sweep_on_development_seeds() {
             torque_k: v[3],
             torque_h: v[4],
             torque_jump: v[5],
+            pad_sum_k: v[6],
+            pad_sum_h: v[7],
             ..base
         });
     }
@@ -207,8 +221,8 @@ fn onset_sweep_on_development_seeds() {
         let all = summary(s.iter());
         let foam = summary(s.iter().filter(|s| s.foam));
         eprintln!(
-            "pad k {} h {} jump {} torque k {} h {} jump {}: all {all:?} foams {foam:?} rigid {:?}",
-            p.pad_k, p.pad_h, p.pad_jump, p.torque_k, p.torque_h, p.torque_jump,
+            "pad k {} h {} jump {} torque k {} h {} jump {} sum k {} h {}: all {all:?} foams {foam:?} rigid {:?}",
+            p.pad_k, p.pad_h, p.pad_jump, p.torque_k, p.torque_h, p.torque_jump, p.pad_sum_k, p.pad_sum_h,
             summary(s.iter().filter(|s| !s.foam))
         );
     }
