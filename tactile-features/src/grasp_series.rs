@@ -11,7 +11,7 @@
 //!
 //! | thesis | here |
 //! |---|---|
-//! | §3.2.1: "the user clicks … where the gripper first touched the object" | [`detect_onset`] / [`detect_onset_from`] with [`motion_start`] (automatic; the thesis found it "rather difficult, if not impossible" by hand-made rules, so it is scored against the simulator's true contact time, not assumed right) and [`truncate`] for a given `t0` |
+//! | §3.2.1: "the user clicks … where the gripper first touched the object" | [`detect_contact`] on a whole [`Recording`] (automatic; the thesis found it "rather difficult, if not impossible" by hand-made rules, so it is scored against the simulator's true contact time below, not assumed right); the older single-threshold [`detect_onset`] / [`detect_onset_from`] with [`motion_start`] on a `T × C` array; [`truncate`] for a given `t0` |
 //! | §3.2.1: "an average of each individual taxel is computed from the last 100 samples before the first contact" (recent samples, because of the thermal drift) | [`baseline`] (`window` = [`BASELINE_WINDOW`]) |
 //! | §3.2.1: "a taxel is considered active when it crosses 130 % of the average value before the first contact"; "the average value is subtracted"; the reversed taxel is ignored in the detection but kept as data | [`active_cells`] (`ratio` = [`ACTIVE_RATIO`], `ignore`), [`calibrate`] |
 //! | eq. (3.1): `c(t) = |d(t) − d(t0)|` | [`compression`] |
@@ -22,6 +22,66 @@
 //! idle at or below zero) "130 % of it" would lie *below* the baseline; the threshold is then
 //! `baseline + (ratio − 1)·|baseline|`, which equals `ratio · baseline` for every positive
 //! baseline and stays above the baseline otherwise.
+//!
+//! ## First contact: [`detect_contact`]
+//!
+//! What the signals of a closing Barrett Hand can tell (the simulator's physics,
+//! `tactile-hw/src/barrett/sim.rs`, confirmed on its recordings before anything was tuned):
+//! - the fingers are velocity-controlled: a base joint keeps exactly its commanded speed
+//!   until the TorqueSwitch blocks it (1.8 N·m of contact torque) or the foam densifies, so
+//!   a joint-velocity deficit only appears late (20–450 frames after contact on foams) —
+//!   it is a cue, but rarely the first one;
+//! - the fingertip torque (0.04 N·m steps) and the pads see the force, which on a foam
+//!   starts at zero and grows with the indentation: on the foams of opposite grasps this
+//!   detector's mean lag is a nearly constant 0.06–0.08 rad of finger travel (≈ 10 frames
+//!   at 1.2 rad/s, ≈ 55 at 0.3 rad/s), the travel over which the force stays within the
+//!   torque step and the taxels' noise — the errors below are mostly that lag, not noise;
+//! - the Table 2.5 objects (rigid, 1 MPa, in the simulator) load the torque and the pads
+//!   within a frame or two (and the taxel threshold may stop the hand 3–10 frames later).
+//!
+//! The rule: per finger, one-sided CUSUMs of the fingertip torque, of every taxel of its pad
+//! and the palm's, and of each pad as a whole (the palm's load spreads over every cell under
+//! the block), each standardised against its own free-motion reference (the first 40 frames
+//! after the motion starts, plus the 200 rest frames before it for the pads); a single
+//! value far above the reference fires at once; plus the base-stall cue. The CUSUM's change
+//! point (the frame after its statistic last left zero) is the estimate; the earliest cue
+//! of any finger wins.
+//!
+//! Chosen on development seeds 0–4 only (`tests/onset_scoring.rs`, ignored sweep): the
+//! setting with the smallest median |error| among those with at most 0.5 % false early
+//! detections. Rejected there: extrapolating the rise back to the reference level with a
+//! fitted line (foam median 174 frames: the rises are too slow and curved); a more
+//! sensitive whole-pad CUSUM (allowance 1 σ: foam median 22 but 26 early detections of
+//! 1275). Development: all median 15 (75 ms), p90 67 (335 ms), 4 early, no miss; foams
+//! median 27 (135 ms), p90 75 (375 ms); rigid objects median 0, p90 4 (20 ms).
+//!
+//! Held-out seeds 100–104 (different foam samples, sensor offsets and noise; the same 20
+//! foams + 9 objects × 3 configurations × 3 speeds, the two large dice skip the lateral
+//! configuration; 200 Hz, 5 ms per frame; |error| = |detected − true| frames, "early" =
+//! more than 10 frames before the true contact):
+//!
+//! | squeezes | n | median \|error\| | p90 \|error\| | missed | early > 50 ms |
+//! |---|---|---|---|---|---|
+//! | all | 1275 | 15 (75 ms) | 67 (335 ms) | 0 | 4 |
+//! | foams | 900 | 26 (130 ms) | 75 (375 ms) | 0 | 2 |
+//! | rigid objects | 375 | 0 (0 ms) | 5 (25 ms) | 0 | 2 |
+//! | config 1 Slow | 145 | 22 (110 ms) | 72 (360 ms) | 0 | 0 |
+//! | config 1 Medium | 145 | 11 (55 ms) | 34 (170 ms) | 0 | 1 |
+//! | config 1 Fast | 145 | 8 (40 ms) | 19 (95 ms) | 0 | 0 |
+//! | config 2 Slow | 145 | 49 (245 ms) | 91 (455 ms) | 0 | 0 |
+//! | config 2 Medium | 145 | 15 (75 ms) | 45 (225 ms) | 0 | 0 |
+//! | config 2 Fast | 145 | 9 (45 ms) | 22 (110 ms) | 0 | 1 |
+//! | config 3 Slow | 135 | 16 (80 ms) | 37 (185 ms) | 0 | 1 |
+//! | config 3 Medium | 135 | 63 (315 ms) | 85 (425 ms) | 0 | 1 |
+//! | config 3 Fast | 135 | 33 (165 ms) | 40 (200 ms) | 0 | 0 |
+//!
+//! Lateral (3) at 0.6 rad/s is the worst cell: at 0.3 rad/s the palm's whole-pad cue wins
+//! (the palm integrates long enough), at 0.6 and 1.2 rad/s the fingertip torque does, later.
+//! The action's speed (for the stall cue's free-motion velocity) changes nothing on this
+//! grid: without it the held-out numbers are the same. The single-threshold
+//! [`detect_onset_from`] scored median 89 frames with 295 of 900 foam squeezes missed on the
+//! development seeds. A normal test (`tests/onset_scoring.rs`) fails when one held-out
+//! seed's numbers pass documented bounds (median 25, p90 100, 1 miss, 4 early).
 //!
 //! Complexity: every function is one pass over the rows it reads, O(T · C).
 //!
@@ -113,9 +173,9 @@ impl Default for OnsetParams {
 /// at least `min_noise`) from the idle median for `hold` consecutive samples. Returns the
 /// first sample of that run.
 ///
-/// Defaults are a first reasoned choice (0.2 s of idle, 6 σ, one pad refresh period); they
-/// are to be scored against a simulator's true contact times on development seeds before
-/// they are called good.
+/// Defaults are a first reasoned choice (0.2 s of idle, 6 σ, one pad refresh period). Scored
+/// against the Barrett simulator it is not good (module docs: median 89 frames, a third of
+/// the foam squeezes missed); for a whole recording use [`detect_contact`].
 ///
 /// # Errors
 /// [`Error::Empty`] / [`Error::InvalidParam`] / [`Error::NonFinite`] for an empty series, no
@@ -584,7 +644,15 @@ pub struct ContactOnset {
 /// the sample after the last `S = 0` before the alarm (the CUSUM's change-point estimate).
 /// A single value more than `jump` noise levels above `mu` fires at once (change = alarm =
 /// that sample).
-fn cusum_up(x: &[f64], from: usize, mu: f64, sigma: f64, k: f64, h: f64, jump: f64) -> Option<(usize, usize)> {
+fn cusum_up(
+    x: &[f64],
+    from: usize,
+    mu: f64,
+    sigma: f64,
+    k: f64,
+    h: f64,
+    jump: f64,
+) -> Option<(usize, usize)> {
     let inv = 1.0 / sigma;
     let mut s = 0.0f64;
     let mut start = from;
@@ -649,7 +717,11 @@ pub fn detect_contact(
     if let Some(v) = speed_rad_per_s
         && !(v.is_finite() && v > 0.0)
     {
-        return Err(Error::param("speed_rad_per_s", v, "must be positive and finite"));
+        return Err(Error::param(
+            "speed_rad_per_s",
+            v,
+            "must be positive and finite",
+        ));
     }
     let n = rec.frames.len();
     if n == 0 {
@@ -704,7 +776,9 @@ pub fn detect_contact(
         let pooled = (stats.iter().map(|(_, s)| s * s).sum::<f64>() / stats.len() as f64).sqrt();
         let sigma = pooled.max(p.pad_min_noise);
         for (cell, (c, (mu, _))) in cells.iter().zip(&stats).enumerate() {
-            if let Some((change, alarm)) = cusum_up(c, from, *mu, sigma, p.pad_k, p.pad_h, p.pad_jump) {
+            if let Some((change, alarm)) =
+                cusum_up(c, from, *mu, sigma, p.pad_k, p.pad_h, p.pad_jump)
+            {
                 offer(change, alarm, ContactCue::Taxel { pad, cell });
             }
         }
@@ -716,9 +790,15 @@ pub fn detect_contact(
                 *acc += (v - mu) * scale;
             }
         }
-        if let Some((change, alarm)) =
-            cusum_up(&sum, from, 0.0, 1.0, p.pad_sum_k, p.pad_sum_h, f64::INFINITY)
-        {
+        if let Some((change, alarm)) = cusum_up(
+            &sum,
+            from,
+            0.0,
+            1.0,
+            p.pad_sum_k,
+            p.pad_sum_h,
+            f64::INFINITY,
+        ) {
             offer(change, alarm, ContactCue::PadSum { pad });
         }
     }
@@ -727,7 +807,9 @@ pub fn detect_contact(
         let Some(tau) = tau else { continue };
         let (mu, sd) = mean_sd(&tau[refr.clone()]);
         let sigma = sd.max(p.torque_min_noise_nm);
-        if let Some((change, alarm)) = cusum_up(tau, from, mu, sigma, p.torque_k, p.torque_h, p.torque_jump) {
+        if let Some((change, alarm)) =
+            cusum_up(tau, from, mu, sigma, p.torque_k, p.torque_h, p.torque_jump)
+        {
             offer(change, alarm, ContactCue::TipTorque { finger });
         }
     }
@@ -800,7 +882,13 @@ impl Signals {
             .collect();
         pad_ids.sort_unstable();
         pad_ids.dedup();
-        let need_j = layout.fingers.iter().map(|f| f.base_joint).max().unwrap_or(0) + 1;
+        let need_j = layout
+            .fingers
+            .iter()
+            .map(|f| f.base_joint)
+            .max()
+            .unwrap_or(0)
+            + 1;
         let need_t = layout
             .fingers
             .iter()
@@ -983,6 +1071,164 @@ mod tests {
         assert!(detect_onset(squeeze().view(), &[0], &bad).is_err());
         assert!(truncate(squeeze().view(), 300).is_err());
         assert_eq!(truncate(squeeze().view(), 120).unwrap().nrows(), 180);
+    }
+
+    /// A closing hand in the Barrett layout: rest for 50 frames, then every base joint moves
+    /// 0.005 rad per frame; from `contact` on (if any) F2's pad cell 5 rises 0.05 per frame
+    /// and its fingertip torque 0.01 N·m per frame; pads stale (8 frames), noisy (±0.03).
+    fn closing(n: usize, contact: Option<usize>) -> Recording {
+        let frames = (0..n)
+            .map(|t| {
+                let fresh = t / 8 * 8;
+                let noise =
+                    |c: usize| 0.03 * (((fresh * 7919 + c * 104_729) % 13) as f64 / 6.0 - 1.0);
+                let after = contact.map_or(0.0, |c0| t.saturating_sub(c0) as f64);
+                let after_fresh = contact.map_or(0.0, |c0| fresh.saturating_sub(c0) as f64);
+                let q = 0.005 * t.saturating_sub(50) as f64;
+                let pads = (0..4)
+                    .map(|p| tactile_core::PadReading {
+                        pad: format!("pad{p}"),
+                        unit: tactile_core::Unit::NewtonsPerCm2,
+                        values: (0..24)
+                            .map(|c| {
+                                let rise = if p == 2 && c == 5 {
+                                    0.05 * after_fresh
+                                } else {
+                                    0.0
+                                };
+                                1.0 + 0.01 * c as f64 + noise(p * 24 + c) + rise
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                let mut tau = vec![0.04; 8];
+                tau[5] += ((0.01 * after) / 0.04).round() * 0.04;
+                tactile_core::Frame {
+                    time_s: t as f64 / 200.0,
+                    pads,
+                    joint_positions: vec![0.0, q, q / 3.0, 0.0, q, q / 3.0, q, q / 3.0],
+                    joint_torques: tau,
+                }
+            })
+            .collect();
+        Recording {
+            device: "test hand".into(),
+            object: None,
+            action: tactile_core::Action {
+                primitive: "squeeze".into(),
+                configuration: vec![1.0],
+                speed: 1.0,
+            },
+            trial: 0,
+            frames,
+        }
+    }
+
+    #[test]
+    fn contact_bad_recordings_are_typed_errors() {
+        let l = HandLayout::barrett();
+        let p = ContactParams::default();
+        let mut empty = closing(10, None);
+        empty.frames.clear();
+        assert!(matches!(
+            detect_contact(&empty, &l, &p, None),
+            Err(Error::Empty { .. })
+        ));
+        // the hand never moves
+        let mut still = closing(300, None);
+        for f in &mut still.frames {
+            f.joint_positions = vec![0.0; 8];
+        }
+        assert!(matches!(
+            detect_contact(&still, &l, &p, None),
+            Err(Error::InvalidParam { name, .. }) if name == "motion"
+        ));
+        // too short after the motion start (51 + 40 frames needed)
+        assert!(matches!(
+            detect_contact(&closing(80, None), &l, &p, None),
+            Err(Error::InvalidParam { name, .. }) if name == "recording"
+        ));
+        // a NaN taxel names its frame
+        let mut nan = closing(300, Some(150));
+        nan.frames[120].pads[3].values[7] = f64::NAN;
+        assert!(matches!(
+            detect_contact(&nan, &l, &p, None),
+            Err(Error::NonFinite {
+                row: 120,
+                col: 7,
+                ..
+            })
+        ));
+        let mut nan = closing(300, Some(150));
+        nan.frames[60].joint_torques[5] = f64::INFINITY;
+        assert!(matches!(
+            detect_contact(&nan, &l, &p, None),
+            Err(Error::NonFinite {
+                row: 60,
+                col: 5,
+                ..
+            })
+        ));
+        // a layout the frames do not have
+        let mut wide = HandLayout::barrett();
+        wide.shared_pads = vec![4];
+        assert!(matches!(
+            detect_contact(&closing(300, None), &wide, &p, None),
+            Err(Error::ShapeMismatch { .. })
+        ));
+        let none = HandLayout {
+            fingers: vec![],
+            shared_pads: vec![0],
+        };
+        assert!(detect_contact(&closing(300, None), &none, &p, None).is_err());
+        // bad settings and speed
+        let bad = ContactParams {
+            stall_fraction: 1.0,
+            ..p
+        };
+        assert!(detect_contact(&closing(300, None), &l, &bad, None).is_err());
+        let bad = ContactParams {
+            pad_h: f64::NAN,
+            ..p
+        };
+        assert!(detect_contact(&closing(300, None), &l, &bad, None).is_err());
+        assert!(detect_contact(&closing(300, None), &l, &p, Some(-1.0)).is_err());
+    }
+
+    #[test]
+    fn contact_is_found_near_the_true_onset_and_free_motion_is_no_contact() {
+        let l = HandLayout::barrett();
+        let p = ContactParams::default();
+        let rec = closing(400, Some(200));
+        let on = detect_contact(&rec, &l, &p, None).unwrap();
+        assert_eq!(on.motion_start, 51);
+        assert!((200..=215).contains(&on.step), "{on:?}");
+        assert!(on.alarm_step >= on.step);
+        // the speed does not change the CUSUM cues
+        assert_eq!(
+            detect_contact(&rec, &l, &p, Some(1.0)).unwrap().step,
+            on.step
+        );
+        // no contact, the fingers keep moving: nothing fires
+        let err = detect_contact(&closing(400, None), &l, &p, None).unwrap_err();
+        assert!(err.to_string().contains("no contact"), "{err}");
+    }
+
+    #[test]
+    fn a_stalling_base_joint_is_a_contact_cue() {
+        let l = HandLayout::barrett();
+        let p = ContactParams::default();
+        let mut rec = closing(400, None);
+        // F3's base stops at frame 300 (the TorqueSwitch blocks it), nothing else changes
+        let q300 = rec.frames[300].joint_positions[6];
+        for f in &mut rec.frames[300..] {
+            f.joint_positions[6] = q300;
+        }
+        let on = detect_contact(&rec, &l, &p, None).unwrap();
+        assert_eq!(on.cue, ContactCue::BaseStall { finger: 2 });
+        assert_eq!(on.step, 301);
+        // with the commanded speed: 0.005 rad per frame at 200 Hz is 1 rad/s
+        assert_eq!(detect_contact(&rec, &l, &p, Some(1.0)).unwrap().step, 301);
     }
 
     proptest::proptest! {

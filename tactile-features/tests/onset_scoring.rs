@@ -36,7 +36,11 @@ fn for_each_squeeze(seed: u64, mut f: impl FnMut(&Recording, usize, Configuratio
     let mut placed: Vec<Placed> = foams()
         .iter()
         .enumerate()
-        .map(|(i, foam)| FoamSample::draw(foam, 0.15, seed * 1000 + i as u64).unwrap().into())
+        .map(|(i, foam)| {
+            FoamSample::draw(foam, 0.15, seed * 1000 + i as u64)
+                .unwrap()
+                .into()
+        })
         .collect();
     placed.extend(objects().into_iter().map(Placed::from));
     for p in placed {
@@ -48,7 +52,13 @@ fn for_each_squeeze(seed: u64, mut f: impl FnMut(&Recording, usize, Configuratio
             for speed in Speed::ALL {
                 sim.place(p.clone());
                 let rec = sim
-                    .execute(&Squeeze { configuration, speed }.to_action())
+                    .execute(
+                        &Squeeze {
+                            configuration,
+                            speed,
+                        }
+                        .to_action(),
+                    )
                     .unwrap();
                 let truth = sim.last_contact_step().expect("every grid squeeze touches");
                 f(&rec, truth, configuration, speed, foam);
@@ -77,7 +87,9 @@ fn score(seeds: &[u64], p: &ContactParams, with_speed: bool) -> Vec<Scored> {
                         c => format!("{c:?}"),
                     })
                 );
-            } else if std::env::var("ONSET_DEBUG").is_ok() && error.is_none_or(|e| e < -EARLY || e > 100) {
+            } else if std::env::var("ONSET_DEBUG").is_ok()
+                && error.is_none_or(|e| !(-EARLY..=100).contains(&e))
+            {
                 eprintln!(
                     "{:?} {configuration:?} {speed:?} truth {truth} n {} -> {found:?}",
                     rec.object.as_ref().map(|o| o.class.clone()),
@@ -158,7 +170,8 @@ fn line(name: &str, s: Summary) -> String {
 
 fn table(scored: &[Scored]) -> String {
     let mut out = vec![
-        "| squeezes | n | median \\|error\\| | p90 \\|error\\| | missed | early > 50 ms |".to_string(),
+        "| squeezes | n | median \\|error\\| | p90 \\|error\\| | missed | early > 50 ms |"
+            .to_string(),
         "|---|---|---|---|---|---|".to_string(),
         line("all", summary(scored.iter())),
         line("foams", summary(scored.iter().filter(|s| s.foam))),
@@ -192,7 +205,13 @@ fn the_barrett_layout_matches_the_simulator() {
         assert_eq!(f.tip_torque, Some(t));
         assert_eq!(PAD_NAMES[f.pad.unwrap()], format!("finger{}", k + 1));
     }
-    assert_eq!(l.shared_pads.iter().map(|&p| PAD_NAMES[p]).collect::<Vec<_>>(), ["palm"]);
+    assert_eq!(
+        l.shared_pads
+            .iter()
+            .map(|&p| PAD_NAMES[p])
+            .collect::<Vec<_>>(),
+        ["palm"]
+    );
 }
 
 #[test]
@@ -222,7 +241,14 @@ fn onset_sweep_on_development_seeds() {
         let foam = summary(s.iter().filter(|s| s.foam));
         eprintln!(
             "pad k {} h {} jump {} torque k {} h {} jump {} sum k {} h {}: all {all:?} foams {foam:?} rigid {:?}",
-            p.pad_k, p.pad_h, p.pad_jump, p.torque_k, p.torque_h, p.torque_jump, p.pad_sum_k, p.pad_sum_h,
+            p.pad_k,
+            p.pad_h,
+            p.pad_jump,
+            p.torque_k,
+            p.torque_h,
+            p.torque_jump,
+            p.pad_sum_k,
+            p.pad_sum_h,
             summary(s.iter().filter(|s| !s.foam))
         );
     }
@@ -231,27 +257,34 @@ fn onset_sweep_on_development_seeds() {
 #[test]
 #[ignore = "development and held-out seeds: the tables of the module docs (prints)"]
 fn onset_report() {
-    for (name, seeds) in [("development 0-4", DEVELOPMENT), ("held-out 100-104", HELD_OUT)] {
+    for (name, seeds) in [
+        ("development 0-4", DEVELOPMENT),
+        ("held-out 100-104", HELD_OUT),
+    ] {
         let s = score(&seeds, &ContactParams::default(), true);
         eprintln!("## {name}\n{}\n", table(&s));
     }
     let s = score(&HELD_OUT, &ContactParams::default(), false);
-    eprintln!("## held-out, speed not given\n{}", line("all", summary(s.iter())));
+    eprintln!(
+        "## held-out, speed not given\n{}",
+        line("all", summary(s.iter()))
+    );
 }
 
 /// The bounds documented in `grasp_series`'s module docs, for one held-out seed (255
-/// squeezes): the detector scored median 18 / p90 77 samples, no miss and 10 early
-/// detections in 1275 held-out squeezes; the bounds leave room for one seed's spread, not
-/// for a regression (the old threshold detector scored median 89, 295 misses in 900).
+/// squeezes): the detector scored median 15 / p90 67 samples, no miss and 4 early
+/// detections in 1275 held-out squeezes (rigid objects median 0, p90 5); the bounds leave
+/// room for one seed's spread, not for a regression (the threshold detector it replaces
+/// scored median 89, 295 misses in 900 foam squeezes).
 #[test]
 fn detector_stays_within_its_documented_bounds_on_held_out_seeds() {
     let s = score(&[HELD_OUT[0]], &ContactParams::default(), true);
     let all = summary(s.iter());
     let rigid = summary(s.iter().filter(|s| !s.foam));
     assert_eq!(all.n, 255);
-    assert!(all.median_abs <= 30, "{all:?}");
-    assert!(all.p90_abs <= 110, "{all:?}");
+    assert!(all.median_abs <= 25, "{all:?}");
+    assert!(all.p90_abs <= 100, "{all:?}");
     assert!(all.missed <= 1, "{all:?}");
-    assert!(all.early <= 6, "{all:?}");
-    assert!(rigid.median_abs <= 3 && rigid.p90_abs <= 10, "{rigid:?}");
+    assert!(all.early <= 4, "{all:?}");
+    assert!(rigid.median_abs <= 2 && rigid.p90_abs <= 10, "{rigid:?}");
 }
