@@ -26,18 +26,18 @@
 //! ## First contact: [`detect_contact`]
 //!
 //! What the signals of a closing Barrett Hand can tell (the simulator's physics,
-//! `tactile-hw/src/barrett/sim.rs`, confirmed on its recordings before anything was tuned):
+//! `tactile-hw/src/barrett/sim.rs`, looked at on its recordings before anything was tuned):
 //! - the fingers are velocity-controlled: a base joint keeps exactly its commanded speed
 //!   until the TorqueSwitch blocks it (1.8 N·m of contact torque) or the foam densifies, so
 //!   a joint-velocity deficit only appears late (20–450 frames after contact on foams) —
 //!   it is a cue, but rarely the first one;
 //! - the fingertip torque (0.04 N·m steps) and the pads see the force, which on a foam
-//!   starts at zero and grows with the indentation: on the foams of opposite grasps this
-//!   detector's mean lag is a nearly constant 0.06–0.08 rad of finger travel (≈ 10 frames
-//!   at 1.2 rad/s, ≈ 55 at 0.3 rad/s), the travel over which the force stays within the
-//!   torque step and the taxels' noise — the errors below are mostly that lag, not noise;
-//! - the Table 2.5 objects (rigid, 1 MPa, in the simulator) load the torque and the pads
-//!   within a frame or two (and the taxel threshold may stop the hand 3–10 frames later).
+//!   starts at zero and grows with the indentation, so the errors are mostly a *lag*: in
+//!   frames it falls with the speed (configuration 1 on the development seeds: median 35,
+//!   17, 10 frames at 0.3, 0.6, 1.2 rad/s), i.e. a nearly constant ≈ 0.05–0.06 rad of finger
+//!   travel before the force leaves the torque step and the taxels' noise;
+//! - the Table 2.5 objects (soft too, with argued materials, in the simulator) are on
+//!   average stiffer than the foams and are found sooner.
 //!
 //! The rule: per finger, one-sided CUSUMs of the fingertip torque, of every taxel of its pad
 //! and the palm's, and of each pad as a whole (the palm's load spreads over every cell under
@@ -48,40 +48,47 @@
 //! of any finger wins.
 //!
 //! Chosen on development seeds 0–4 only (`tests/onset_scoring.rs`, ignored sweep): the
-//! setting with the smallest median |error| among those with at most 0.5 % false early
-//! detections. Rejected there: extrapolating the rise back to the reference level with a
-//! fitted line (foam median 174 frames: the rises are too slow and curved); a more
-//! sensitive whole-pad CUSUM (allowance 1 σ: foam median 22 but 26 early detections of
-//! 1275). Development: all median 15 (75 ms), p90 67 (335 ms), 4 early, no miss; foams
-//! median 27 (135 ms), p90 75 (375 ms); rigid objects median 0, p90 4 (20 ms).
+//! setting with the smallest median |error| among those with at most 0.5 % (6 of 1275)
+//! false early detections. Rejected there: extrapolating the rise back to the reference
+//! level with a fitted line (foam median 174 frames: the rises are too slow and curved); a
+//! more sensitive whole-pad CUSUM (allowance 1 σ: 25 early detections of 1275); a torque
+//! allowance of 0.5 σ (median 17 but 62 early). Development: all median 20 (100 ms), p90 59
+//! (295 ms), no miss, 6 early; foams median 26, p90 69; objects median 8, p90 28.
 //!
-//! Held-out seeds 100–104 (different foam samples, sensor offsets and noise; the same 20
-//! foams + 9 objects × 3 configurations × 3 speeds, the two large dice skip the lateral
-//! configuration; 200 Hz, 5 ms per frame; |error| = |detected − true| frames, "early" =
-//! more than 10 frames before the true contact):
+//! Held-out seeds 100–104 (different foam samples, sensor offsets, noise and placements;
+//! the same 20 foams + 9 objects × 3 configurations × 3 speeds, the two large dice skip the
+//! lateral configuration; 200 Hz, 5 ms per frame; |error| = |detected − true| frames,
+//! "early" = more than 10 frames before the true contact):
 //!
 //! | squeezes | n | median \|error\| | p90 \|error\| | missed | early > 50 ms |
 //! |---|---|---|---|---|---|
-//! | all | 1275 | 15 (75 ms) | 67 (335 ms) | 0 | 4 |
-//! | foams | 900 | 26 (130 ms) | 75 (375 ms) | 0 | 2 |
-//! | rigid objects | 375 | 0 (0 ms) | 5 (25 ms) | 0 | 2 |
-//! | config 1 Slow | 145 | 22 (110 ms) | 72 (360 ms) | 0 | 0 |
-//! | config 1 Medium | 145 | 11 (55 ms) | 34 (170 ms) | 0 | 1 |
-//! | config 1 Fast | 145 | 8 (40 ms) | 19 (95 ms) | 0 | 0 |
-//! | config 2 Slow | 145 | 49 (245 ms) | 91 (455 ms) | 0 | 0 |
-//! | config 2 Medium | 145 | 15 (75 ms) | 45 (225 ms) | 0 | 0 |
-//! | config 2 Fast | 145 | 9 (45 ms) | 22 (110 ms) | 0 | 1 |
-//! | config 3 Slow | 135 | 16 (80 ms) | 37 (185 ms) | 0 | 1 |
-//! | config 3 Medium | 135 | 63 (315 ms) | 85 (425 ms) | 0 | 1 |
-//! | config 3 Fast | 135 | 33 (165 ms) | 40 (200 ms) | 0 | 0 |
+//! | all | 1275 | 20 (100 ms) | 67 (335 ms) | 0 | 8 |
+//! | foams | 900 | 27 (135 ms) | 72 (360 ms) | 0 | 4 |
+//! | Table 2.5 objects | 375 | 8 (40 ms) | 31 (155 ms) | 0 | 4 |
+//! | config 1 Slow | 145 | 37 (185 ms) | 83 (415 ms) | 0 | 2 |
+//! | config 1 Medium | 145 | 16 (80 ms) | 43 (215 ms) | 0 | 3 |
+//! | config 1 Fast | 145 | 11 (55 ms) | 24 (120 ms) | 0 | 1 |
+//! | config 2 Slow | 145 | 55 (275 ms) | 94 (470 ms) | 0 | 1 |
+//! | config 2 Medium | 145 | 17 (85 ms) | 46 (230 ms) | 0 | 0 |
+//! | config 2 Fast | 145 | 14 (70 ms) | 26 (130 ms) | 0 | 1 |
+//! | config 3 Slow | 135 | 18 (90 ms) | 40 (200 ms) | 0 | 0 |
+//! | config 3 Medium | 135 | 44 (220 ms) | 85 (425 ms) | 0 | 0 |
+//! | config 3 Fast | 135 | 23 (115 ms) | 40 (200 ms) | 0 | 0 |
 //!
-//! Lateral (3) at 0.6 rad/s is the worst cell: at 0.3 rad/s the palm's whole-pad cue wins
-//! (the palm integrates long enough), at 0.6 and 1.2 rad/s the fingertip torque does, later.
-//! The action's speed (for the stall cue's free-motion velocity) changes nothing on this
-//! grid: without it the held-out numbers are the same. The single-threshold
+//! Honesty note: the held-out seeds were run twice on this simulator. The parameters were
+//! first chosen on an earlier simulator (rigid 1 MPa objects, no placement jitter); on the
+//! current one they scored median 22, p90 72, 1 early on the held-out seeds; the sweep was
+//! then redone on the development seeds only, which moved the torque CUSUM to the numbers
+//! above (median 20, p90 67, but 8 early instead of 1).
+//!
+//! Configuration 3 (lateral) at 0.6 rad/s is worse than at 0.3 rad/s: at 0.3 rad/s the
+//! palm's whole-pad cue wins (the palm integrates long enough), faster the fingertip torque
+//! does, later. The action's speed (the stall cue's free-motion velocity) changes nothing
+//! on this grid: without it the held-out numbers are the same. The single-threshold
 //! [`detect_onset_from`] scored median 89 frames with 295 of 900 foam squeezes missed on the
-//! development seeds. A normal test (`tests/onset_scoring.rs`) fails when one held-out
-//! seed's numbers pass documented bounds (median 25, p90 100, 1 miss, 4 early).
+//! development seeds (earlier simulator). A normal test (`tests/onset_scoring.rs`) fails when
+//! one held-out seed passes documented bounds (median 25, p90 100, 1 miss, 4 early; objects
+//! median 15, p90 45; seed 100 scores 19, 69, 0, 1; 7, 23).
 //!
 //! Complexity: every function is one pass over the rows it reads, O(T · C).
 //!
@@ -556,8 +563,8 @@ impl Default for ContactParams {
             pad_min_noise: 0.02,
             pad_sum_k: 1.5,
             pad_sum_h: 80.0,
-            torque_k: 1.0,
-            torque_h: 20.0,
+            torque_k: 0.75,
+            torque_h: 40.0,
             torque_jump: 8.0,
             torque_min_noise_nm: 0.0115,
             stall_fraction: 0.5,
