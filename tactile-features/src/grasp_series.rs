@@ -11,7 +11,7 @@
 //!
 //! | thesis | here |
 //! |---|---|
-//! | §3.2.1: "the user clicks … where the gripper first touched the object" | [`detect_onset`] / [`detect_onset_from`] with [`motion_start`] (automatic; the thesis found it "rather difficult, if not impossible" by hand-made rules, so it is scored against the simulator's true contact time, not assumed right) and [`truncate`] for a given `t0` |
+//! | §3.2.1: "the user clicks … where the gripper first touched the object" | [`detect_contact`] on a whole [`Recording`] (automatic; the thesis found it "rather difficult, if not impossible" by hand-made rules, so it is scored against the simulator's true contact time below, not assumed right); the older single-threshold [`detect_onset`] / [`detect_onset_from`] with [`motion_start`] on a `T × C` array; [`truncate`] for a given `t0` |
 //! | §3.2.1: "an average of each individual taxel is computed from the last 100 samples before the first contact" (recent samples, because of the thermal drift) | [`baseline`] (`window` = [`BASELINE_WINDOW`]) |
 //! | §3.2.1: "a taxel is considered active when it crosses 130 % of the average value before the first contact"; "the average value is subtracted"; the reversed taxel is ignored in the detection but kept as data | [`active_cells`] (`ratio` = [`ACTIVE_RATIO`], `ignore`), [`calibrate`] |
 //! | eq. (3.1): `c(t) = |d(t) − d(t0)|` | [`compression`] |
@@ -22,6 +22,73 @@
 //! idle at or below zero) "130 % of it" would lie *below* the baseline; the threshold is then
 //! `baseline + (ratio − 1)·|baseline|`, which equals `ratio · baseline` for every positive
 //! baseline and stays above the baseline otherwise.
+//!
+//! ## First contact: [`detect_contact`]
+//!
+//! What the signals of a closing Barrett Hand can tell (the simulator's physics,
+//! `tactile-hw/src/barrett/sim.rs`, looked at on its recordings before anything was tuned):
+//! - the fingers are velocity-controlled: a base joint keeps exactly its commanded speed
+//!   until the TorqueSwitch blocks it (1.8 N·m of contact torque) or the foam densifies, so
+//!   a joint-velocity deficit only appears late (20–450 frames after contact on foams) —
+//!   it is a cue, but rarely the first one;
+//! - the fingertip torque (0.04 N·m steps) and the pads see the force, which on a foam
+//!   starts at zero and grows with the indentation, so the errors are mostly a *lag*: in
+//!   frames it falls with the speed (configuration 1 on the development seeds: median 35,
+//!   17, 10 frames at 0.3, 0.6, 1.2 rad/s), i.e. a nearly constant ≈ 0.05–0.06 rad of finger
+//!   travel before the force leaves the torque step and the taxels' noise;
+//! - the Table 2.5 objects (soft too, with argued materials, in the simulator) are on
+//!   average stiffer than the foams and are found sooner.
+//!
+//! The rule: per finger, one-sided CUSUMs of the fingertip torque, of every taxel of its pad
+//! and the palm's, and of each pad as a whole (the palm's load spreads over every cell under
+//! the block), each standardised against its own free-motion reference (the first 40 frames
+//! after the motion starts, plus the 200 rest frames before it for the pads); a single
+//! value far above the reference fires at once; plus the base-stall cue. The CUSUM's change
+//! point (the frame after its statistic last left zero) is the estimate; the earliest cue
+//! of any finger wins.
+//!
+//! Chosen on development seeds 0–4 only (`tests/onset_scoring.rs`, ignored sweep): the
+//! setting with the smallest median |error| among those with at most 0.5 % (6 of 1275)
+//! false early detections. Rejected there: extrapolating the rise back to the reference
+//! level with a fitted line (foam median 174 frames: the rises are too slow and curved); a
+//! more sensitive whole-pad CUSUM (allowance 1 σ: 25 early detections of 1275); a torque
+//! allowance of 0.5 σ (median 17 but 62 early). Development: all median 20 (100 ms), p90 59
+//! (295 ms), no miss, 6 early; foams median 26, p90 69; objects median 8, p90 28.
+//!
+//! Held-out seeds 100–104 (different foam samples, sensor offsets, noise and placements;
+//! the same 20 foams + 9 objects × 3 configurations × 3 speeds, the two large dice skip the
+//! lateral configuration; 200 Hz, 5 ms per frame; |error| = |detected − true| frames,
+//! "early" = more than 10 frames before the true contact):
+//!
+//! | squeezes | n | median \|error\| | p90 \|error\| | missed | early > 50 ms |
+//! |---|---|---|---|---|---|
+//! | all | 1275 | 20 (100 ms) | 67 (335 ms) | 0 | 8 |
+//! | foams | 900 | 27 (135 ms) | 72 (360 ms) | 0 | 4 |
+//! | Table 2.5 objects | 375 | 8 (40 ms) | 31 (155 ms) | 0 | 4 |
+//! | config 1 Slow | 145 | 37 (185 ms) | 83 (415 ms) | 0 | 2 |
+//! | config 1 Medium | 145 | 16 (80 ms) | 43 (215 ms) | 0 | 3 |
+//! | config 1 Fast | 145 | 11 (55 ms) | 24 (120 ms) | 0 | 1 |
+//! | config 2 Slow | 145 | 55 (275 ms) | 94 (470 ms) | 0 | 1 |
+//! | config 2 Medium | 145 | 17 (85 ms) | 46 (230 ms) | 0 | 0 |
+//! | config 2 Fast | 145 | 14 (70 ms) | 26 (130 ms) | 0 | 1 |
+//! | config 3 Slow | 135 | 18 (90 ms) | 40 (200 ms) | 0 | 0 |
+//! | config 3 Medium | 135 | 44 (220 ms) | 85 (425 ms) | 0 | 0 |
+//! | config 3 Fast | 135 | 23 (115 ms) | 40 (200 ms) | 0 | 0 |
+//!
+//! Honesty note: the held-out seeds were run twice on this simulator. The parameters were
+//! first chosen on an earlier simulator (rigid 1 MPa objects, no placement jitter); on the
+//! current one they scored median 22, p90 72, 1 early on the held-out seeds; the sweep was
+//! then redone on the development seeds only, which moved the torque CUSUM to the numbers
+//! above (median 20, p90 67, but 8 early instead of 1).
+//!
+//! Configuration 3 (lateral) at 0.6 rad/s is worse than at 0.3 rad/s: at 0.3 rad/s the
+//! palm's whole-pad cue wins (the palm integrates long enough), faster the fingertip torque
+//! does, later. The action's speed (the stall cue's free-motion velocity) changes nothing
+//! on this grid: without it the held-out numbers are the same. The single-threshold
+//! [`detect_onset_from`] scored median 89 frames with 295 of 900 foam squeezes missed on the
+//! development seeds (earlier simulator). A normal test (`tests/onset_scoring.rs`) fails when
+//! one held-out seed passes documented bounds (median 25, p90 100, 1 miss, 4 early; objects
+//! median 15, p90 45; seed 100 scores 19, 69, 0, 1; 7, 23).
 //!
 //! Complexity: every function is one pass over the rows it reads, O(T · C).
 //!
@@ -40,7 +107,7 @@
 
 use ndarray::{Array2, ArrayView1, ArrayView2, Axis, Slice};
 use serde::{Deserialize, Serialize};
-use tactile_core::{Error, Result};
+use tactile_core::{Error, Recording, Result};
 
 /// Samples before contact the baseline averages (§3.2.1).
 pub const BASELINE_WINDOW: usize = 100;
@@ -113,9 +180,9 @@ impl Default for OnsetParams {
 /// at least `min_noise`) from the idle median for `hold` consecutive samples. Returns the
 /// first sample of that run.
 ///
-/// Defaults are a first reasoned choice (0.2 s of idle, 6 σ, one pad refresh period); they
-/// are to be scored against a simulator's true contact times on development seeds before
-/// they are called good.
+/// Defaults are a first reasoned choice (0.2 s of idle, 6 σ, one pad refresh period). Scored
+/// against the Barrett simulator it is not good (module docs: median 89 frames, a third of
+/// the foam squeezes missed); for a whole recording use [`detect_contact`].
 ///
 /// # Errors
 /// [`Error::Empty`] / [`Error::InvalidParam`] / [`Error::NonFinite`] for an empty series, no
@@ -398,6 +465,520 @@ pub fn total_pressure(
         .collect())
 }
 
+// ---------------------------------------------------------------------------------------
+// Contact onset from a whole recording (torques, joints, pads): `detect_contact`.
+// ---------------------------------------------------------------------------------------
+
+/// Where one finger's signals are in a [`Recording`]'s frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FingerChannels {
+    /// Index of the finger's base (proximal) joint in [`tactile_core::Frame::joint_positions`].
+    pub base_joint: usize,
+    /// Index of its fingertip torque in [`tactile_core::Frame::joint_torques`] (`None`: not measured).
+    pub tip_torque: Option<usize>,
+    /// Index of the pad on its distal link in [`tactile_core::Frame::pads`] (`None`: no pad).
+    pub pad: Option<usize>,
+}
+
+/// The channels [`detect_contact`] reads: one entry per finger, plus pads every finger's
+/// contact can load (a palm).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct HandLayout {
+    /// The fingers.
+    pub fingers: Vec<FingerChannels>,
+    /// Pads loaded by any finger's contact (the palm), indices into [`tactile_core::Frame::pads`].
+    pub shared_pads: Vec<usize>,
+}
+
+impl HandLayout {
+    /// The Barrett Hand BH8-282 as its ROS driver publishes it (paper 3): joints in
+    /// `/joint_states` order (F1 spread, base, tip; F2 spread, base, tip; F3 base, tip), the
+    /// efforts of the tips at 2, 5, 7, pads `palm, finger1, finger2, finger3`. Checked
+    /// against `tactile_hw::barrett` in `tests/onset_scoring.rs`.
+    pub fn barrett() -> Self {
+        let finger = |base_joint: usize, tip: usize, pad: usize| FingerChannels {
+            base_joint,
+            tip_torque: Some(tip),
+            pad: Some(pad),
+        };
+        Self {
+            fingers: vec![finger(1, 2, 1), finger(4, 5, 2), finger(6, 7, 3)],
+            shared_pads: vec![0],
+        }
+    }
+}
+
+/// Settings of [`detect_contact`] (defaults chosen on the Barrett simulator's development
+/// seeds; module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactParams {
+    /// Samples from the start of the motion that are free motion (the reference of every
+    /// channel), ≥ 4.
+    pub reference: usize,
+    /// Samples of the rest before the motion added to the pads' reference (the pads do not
+    /// feel the motion; more samples, a better noise estimate).
+    pub rest: usize,
+    /// A joint has moved when it is more than this from its first value, rad, ≥ 0.
+    pub motion_tol_rad: f64,
+    /// CUSUM allowance of a taxel, in noise levels, > 0.
+    pub pad_k: f64,
+    /// CUSUM alarm level of a taxel, in noise levels · samples, > 0.
+    pub pad_h: f64,
+    /// A taxel this many noise levels above its reference fires at once (a stiff object
+    /// loads the pad within a sample, and the hand may stop a few frames later), > 0.
+    pub pad_jump: f64,
+    /// Smallest noise level of a taxel, in the pad's unit, > 0.
+    pub pad_min_noise: f64,
+    /// CUSUM allowance of a whole pad (the sum of its taxels' standardised rises over
+    /// √cells: a load spread over many cells, as on the palm under a block), > 0.
+    pub pad_sum_k: f64,
+    /// CUSUM alarm level of a whole pad, > 0.
+    pub pad_sum_h: f64,
+    /// CUSUM allowance of a fingertip torque, in noise levels, > 0.
+    pub torque_k: f64,
+    /// CUSUM alarm level of a fingertip torque, > 0.
+    pub torque_h: f64,
+    /// A fingertip torque this many noise levels above its reference fires at once, > 0.
+    pub torque_jump: f64,
+    /// Smallest noise level of a fingertip torque, N·m, > 0 (a quantised idle torque can
+    /// read one value throughout).
+    pub torque_min_noise_nm: f64,
+    /// A base joint stalls when its velocity falls below this fraction of the free-motion
+    /// velocity, in (0, 1) …
+    pub stall_fraction: f64,
+    /// … for this many consecutive samples, ≥ 1.
+    pub stall_hold: usize,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            reference: 40,
+            rest: 200,
+            motion_tol_rad: 1e-6,
+            pad_k: 2.0,
+            pad_h: 160.0,
+            pad_jump: 12.0,
+            pad_min_noise: 0.02,
+            pad_sum_k: 1.5,
+            pad_sum_h: 80.0,
+            torque_k: 0.75,
+            torque_h: 40.0,
+            torque_jump: 8.0,
+            torque_min_noise_nm: 0.0115,
+            stall_fraction: 0.5,
+            stall_hold: 3,
+        }
+    }
+}
+
+impl ContactParams {
+    fn check(&self) -> Result<()> {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        let ok = self.reference >= 4
+            && self.motion_tol_rad.is_finite()
+            && self.motion_tol_rad >= 0.0
+            && pos(self.pad_k)
+            && pos(self.pad_h)
+            && pos(self.pad_jump)
+            && pos(self.pad_sum_k)
+            && pos(self.pad_sum_h)
+            && pos(self.torque_jump)
+            && pos(self.pad_min_noise)
+            && pos(self.torque_k)
+            && pos(self.torque_h)
+            && pos(self.torque_min_noise_nm)
+            && self.stall_fraction > 0.0
+            && self.stall_fraction < 1.0
+            && self.stall_hold >= 1;
+        if ok {
+            Ok(())
+        } else {
+            Err(Error::param(
+                "contact",
+                format!("{self:?}"),
+                "needs reference ≥ 4, stall_hold ≥ 1, stall_fraction in (0, 1), positive CUSUM settings and noise floors, motion_tol_rad ≥ 0",
+            ))
+        }
+    }
+}
+
+/// Which signal found the contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ContactCue {
+    /// A taxel rose: `pad` (index into [`tactile_core::Frame::pads`]), `cell`.
+    Taxel {
+        /// Pad index.
+        pad: usize,
+        /// Cell index.
+        cell: usize,
+    },
+    /// A whole pad rose (the sum of its taxels' standardised rises), index into
+    /// [`tactile_core::Frame::pads`].
+    PadSum {
+        /// Pad index.
+        pad: usize,
+    },
+    /// A fingertip torque rose (finger index into [`HandLayout::fingers`]).
+    TipTorque {
+        /// Finger index.
+        finger: usize,
+    },
+    /// A base joint slowed below [`ContactParams::stall_fraction`] of its free motion.
+    BaseStall {
+        /// Finger index.
+        finger: usize,
+    },
+}
+
+/// The first contact [`detect_contact`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ContactOnset {
+    /// The estimated first-contact frame (the thesis's `t0`).
+    pub step: usize,
+    /// The frame at which the detector was sure (≥ `step`; what an online detector would
+    /// have reported).
+    pub alarm_step: usize,
+    /// The signal that found it first.
+    pub cue: ContactCue,
+    /// The first frame of the closing motion.
+    pub motion_start: usize,
+}
+
+/// One-sided upward CUSUM over `x[from..]` standardised by `(mu, sigma)`: the first alarm
+/// `S_t = max(0, S_{t−1} + (x_t − mu)/sigma − k) > h`, as `(change, alarm)` with `change`
+/// the sample after the last `S = 0` before the alarm (the CUSUM's change-point estimate).
+/// A single value more than `jump` noise levels above `mu` fires at once (change = alarm =
+/// that sample).
+fn cusum_up(
+    x: &[f64],
+    from: usize,
+    mu: f64,
+    sigma: f64,
+    k: f64,
+    h: f64,
+    jump: f64,
+) -> Option<(usize, usize)> {
+    let inv = 1.0 / sigma;
+    let mut s = 0.0f64;
+    let mut start = from;
+    for (t, &v) in x.iter().enumerate().skip(from) {
+        let z = (v - mu) * inv;
+        if z > jump {
+            return Some((t, t));
+        }
+        s += z - k;
+        if s <= 0.0 {
+            s = 0.0;
+            start = t + 1;
+        } else if s > h {
+            return Some((start, t));
+        }
+    }
+    None
+}
+
+fn mean_sd(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    let v = x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, v.sqrt())
+}
+
+/// The first contact of a closing hand from what a real recording holds: fingertip
+/// torques, base-joint positions and pads (paper 3 §3.2.1 picked it by hand).
+///
+/// Per finger, three cues, each against its own free-motion reference (the first
+/// [`ContactParams::reference`] frames after the motion starts — the Barrett torque sensors
+/// idle at another level for every speed — plus, for the pads, the last
+/// [`ContactParams::rest`] frames of the rest before it):
+/// 1. every taxel of the finger's pad and of the shared pads: a one-sided CUSUM of its
+///    standardised rise (noise level: the pad's pooled reference deviation, at least
+///    [`ContactParams::pad_min_noise`]);
+/// 2. the fingertip torque: the same CUSUM (noise at least the quantisation's
+///    [`ContactParams::torque_min_noise_nm`]);
+/// 3. the base joint's velocity falling below [`ContactParams::stall_fraction`] of the
+///    free-motion velocity (the action's `speed_rad_per_s` times the frame period when
+///    given, else the reference's median velocity) for [`ContactParams::stall_hold`] frames:
+///    the TorqueSwitch blocking the base link.
+///
+/// The CUSUM cues give the change point (the sample after the statistic last left zero), the
+/// stall cue its first slow frame; the earliest cue of any finger wins.
+///
+/// Complexity: O(T · C) for T frames and C channels read.
+///
+/// # Errors
+/// [`Error::Empty`] for no frame or a layout without a finger; [`Error::ShapeMismatch`]
+/// for a layout index a frame does not have; [`Error::NonFinite`] (row = frame) for a NaN
+/// or infinite value read; [`Error::InvalidParam`] named `motion` when no base joint moves,
+/// `recording` when fewer than `reference + 1` frames follow the motion start, `contact`
+/// when no cue fires (no contact), and for bad settings or speed.
+pub fn detect_contact(
+    rec: &Recording,
+    layout: &HandLayout,
+    p: &ContactParams,
+    speed_rad_per_s: Option<f64>,
+) -> Result<ContactOnset> {
+    p.check()?;
+    if let Some(v) = speed_rad_per_s
+        && !(v.is_finite() && v > 0.0)
+    {
+        return Err(Error::param(
+            "speed_rad_per_s",
+            v,
+            "must be positive and finite",
+        ));
+    }
+    let n = rec.frames.len();
+    if n == 0 {
+        return Err(Error::Empty {
+            what: format!("recording of {}", rec.device),
+        });
+    }
+    if layout.fingers.is_empty() {
+        return Err(Error::Empty {
+            what: "finger list of the hand layout".into(),
+        });
+    }
+    let signals = Signals::gather(rec, layout)?;
+    // the motion starts at the first frame any base joint left its first value
+    let m = (0..n)
+        .find(|&t| {
+            signals
+                .base
+                .iter()
+                .any(|q| (q[t] - q[0]).abs() > p.motion_tol_rad)
+        })
+        .ok_or_else(|| {
+            Error::param(
+                "motion",
+                "none",
+                "no base joint moves in the recording: it is not a closing motion",
+            )
+        })?;
+    if n < m + p.reference + 1 {
+        return Err(Error::param(
+            "recording",
+            n,
+            format!(
+                "frames: the motion starts at frame {m}; at least {} frames are needed (the {}-frame free-motion reference and one more)",
+                m + p.reference + 1,
+                p.reference
+            ),
+        ));
+    }
+    let refr = m..m + p.reference;
+    let from = m + p.reference;
+    let mut best: Option<(usize, usize, ContactCue)> = None;
+    let mut offer = |change: usize, alarm: usize, cue: ContactCue| {
+        if best.is_none_or(|(c, _, _)| change < c) {
+            best = Some((change, alarm, cue));
+        }
+    };
+    // 1. taxels: the pads' reference includes the rest before the motion
+    let pad_ref = m.saturating_sub(p.rest)..m + p.reference;
+    for (&pad, cells) in signals.pad_ids.iter().zip(&signals.pads) {
+        let stats: Vec<(f64, f64)> = cells.iter().map(|c| mean_sd(&c[pad_ref.clone()])).collect();
+        let pooled = (stats.iter().map(|(_, s)| s * s).sum::<f64>() / stats.len() as f64).sqrt();
+        let sigma = pooled.max(p.pad_min_noise);
+        for (cell, (c, (mu, _))) in cells.iter().zip(&stats).enumerate() {
+            if let Some((change, alarm)) =
+                cusum_up(c, from, *mu, sigma, p.pad_k, p.pad_h, p.pad_jump)
+            {
+                offer(change, alarm, ContactCue::Taxel { pad, cell });
+            }
+        }
+        // the whole pad: Σ (x − μ) / (σ √cells), standardised like one cell
+        let scale = 1.0 / (sigma * (cells.len() as f64).sqrt());
+        let mut sum = vec![0.0; n];
+        for (c, (mu, _)) in cells.iter().zip(&stats) {
+            for (acc, v) in sum.iter_mut().zip(c).skip(from) {
+                *acc += (v - mu) * scale;
+            }
+        }
+        if let Some((change, alarm)) = cusum_up(
+            &sum,
+            from,
+            0.0,
+            1.0,
+            p.pad_sum_k,
+            p.pad_sum_h,
+            f64::INFINITY,
+        ) {
+            offer(change, alarm, ContactCue::PadSum { pad });
+        }
+    }
+    // 2. tip torques
+    for (finger, tau) in signals.torque.iter().enumerate() {
+        let Some(tau) = tau else { continue };
+        let (mu, sd) = mean_sd(&tau[refr.clone()]);
+        let sigma = sd.max(p.torque_min_noise_nm);
+        if let Some((change, alarm)) =
+            cusum_up(tau, from, mu, sigma, p.torque_k, p.torque_h, p.torque_jump)
+        {
+            offer(change, alarm, ContactCue::TipTorque { finger });
+        }
+    }
+    // 3. base stalls
+    let dt = if n > 1 {
+        (rec.frames[n - 1].time_s - rec.frames[0].time_s) / (n - 1) as f64
+    } else {
+        0.0
+    };
+    for (finger, q) in signals.base.iter().enumerate() {
+        let mut v0 = match speed_rad_per_s {
+            Some(s) if dt > 0.0 => s * dt,
+            _ => {
+                let mut v: Vec<f64> = (m + 1..m + p.reference).map(|t| q[t] - q[t - 1]).collect();
+                median(&mut v)
+            }
+        };
+        if v0 <= 0.0 {
+            // this finger did not close (or opened): no stall cue
+            continue;
+        }
+        v0 *= p.stall_fraction;
+        let mut run = 0;
+        for t in from..n {
+            if q[t] - q[t - 1] < v0 {
+                run += 1;
+                if run == p.stall_hold {
+                    let change = t + 1 - p.stall_hold;
+                    offer(change, t, ContactCue::BaseStall { finger });
+                    break;
+                }
+            } else {
+                run = 0;
+            }
+        }
+    }
+    let (step, alarm_step, cue) = best.ok_or_else(|| {
+        Error::param(
+            "contact",
+            "none",
+            "no taxel, fingertip torque or base joint left its free-motion level (no contact)",
+        )
+    })?;
+    Ok(ContactOnset {
+        step,
+        alarm_step,
+        cue,
+        motion_start: m,
+    })
+}
+
+/// The channels of one recording as time columns.
+struct Signals {
+    base: Vec<Vec<f64>>,
+    torque: Vec<Option<Vec<f64>>>,
+    pad_ids: Vec<usize>,
+    /// Per pad, per cell, the time column.
+    pads: Vec<Vec<Vec<f64>>>,
+}
+
+impl Signals {
+    fn gather(rec: &Recording, layout: &HandLayout) -> Result<Self> {
+        let n = rec.frames.len();
+        let first = &rec.frames[0];
+        let mut pad_ids: Vec<usize> = layout
+            .fingers
+            .iter()
+            .filter_map(|f| f.pad)
+            .chain(layout.shared_pads.iter().copied())
+            .collect();
+        pad_ids.sort_unstable();
+        pad_ids.dedup();
+        let need_j = layout
+            .fingers
+            .iter()
+            .map(|f| f.base_joint)
+            .max()
+            .unwrap_or(0)
+            + 1;
+        let need_t = layout
+            .fingers
+            .iter()
+            .filter_map(|f| f.tip_torque)
+            .max()
+            .map_or(0, |t| t + 1);
+        let need_p = pad_ids.last().map_or(0, |p| p + 1);
+        let widths: Vec<usize> = pad_ids
+            .iter()
+            .map(|&p| first.pads.get(p).map_or(0, |r| r.values.len()))
+            .collect();
+        let mut base = vec![Vec::with_capacity(n); layout.fingers.len()];
+        let mut torque: Vec<Option<Vec<f64>>> = layout
+            .fingers
+            .iter()
+            .map(|f| f.tip_torque.map(|_| Vec::with_capacity(n)))
+            .collect();
+        let mut pads: Vec<Vec<Vec<f64>>> = widths
+            .iter()
+            .map(|&w| vec![Vec::with_capacity(n); w])
+            .collect();
+        let bad = |t: usize, col: usize, value: f64, what: &str| Error::NonFinite {
+            what: format!("{what} of the recording"),
+            row: t,
+            col,
+            value,
+        };
+        for (t, f) in rec.frames.iter().enumerate() {
+            if f.joint_positions.len() < need_j
+                || f.joint_torques.len() < need_t
+                || f.pads.len() < need_p
+            {
+                return Err(Error::shape(
+                    format!("frame {t} (joints, torques, pads) for the hand layout"),
+                    format!("at least ({need_j}, {need_t}, {need_p})"),
+                    format!(
+                        "({}, {}, {})",
+                        f.joint_positions.len(),
+                        f.joint_torques.len(),
+                        f.pads.len()
+                    ),
+                ));
+            }
+            for (k, fc) in layout.fingers.iter().enumerate() {
+                let q = f.joint_positions[fc.base_joint];
+                if !q.is_finite() {
+                    return Err(bad(t, fc.base_joint, q, "joint positions"));
+                }
+                base[k].push(q);
+                if let (Some(j), Some(col)) = (fc.tip_torque, torque[k].as_mut()) {
+                    let v = f.joint_torques[j];
+                    if !v.is_finite() {
+                        return Err(bad(t, j, v, "joint torques"));
+                    }
+                    col.push(v);
+                }
+            }
+            for ((&p, &w), cols) in pad_ids.iter().zip(&widths).zip(pads.iter_mut()) {
+                let vals = &f.pads[p].values;
+                if vals.len() != w {
+                    return Err(Error::shape(
+                        format!("cells of pad {p} in frame {t}"),
+                        w,
+                        vals.len(),
+                    ));
+                }
+                for (c, (&v, col)) in vals.iter().zip(cols.iter_mut()).enumerate() {
+                    if !v.is_finite() {
+                        return Err(bad(t, c, v, &format!("pad {p}")));
+                    }
+                    col.push(v);
+                }
+            }
+        }
+        Ok(Self {
+            base,
+            torque,
+            pad_ids,
+            pads,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -497,6 +1078,164 @@ mod tests {
         assert!(detect_onset(squeeze().view(), &[0], &bad).is_err());
         assert!(truncate(squeeze().view(), 300).is_err());
         assert_eq!(truncate(squeeze().view(), 120).unwrap().nrows(), 180);
+    }
+
+    /// A closing hand in the Barrett layout: rest for 50 frames, then every base joint moves
+    /// 0.005 rad per frame; from `contact` on (if any) F2's pad cell 5 rises 0.05 per frame
+    /// and its fingertip torque 0.01 N·m per frame; pads stale (8 frames), noisy (±0.03).
+    fn closing(n: usize, contact: Option<usize>) -> Recording {
+        let frames = (0..n)
+            .map(|t| {
+                let fresh = t / 8 * 8;
+                let noise =
+                    |c: usize| 0.03 * (((fresh * 7919 + c * 104_729) % 13) as f64 / 6.0 - 1.0);
+                let after = contact.map_or(0.0, |c0| t.saturating_sub(c0) as f64);
+                let after_fresh = contact.map_or(0.0, |c0| fresh.saturating_sub(c0) as f64);
+                let q = 0.005 * t.saturating_sub(50) as f64;
+                let pads = (0..4)
+                    .map(|p| tactile_core::PadReading {
+                        pad: format!("pad{p}"),
+                        unit: tactile_core::Unit::NewtonsPerCm2,
+                        values: (0..24)
+                            .map(|c| {
+                                let rise = if p == 2 && c == 5 {
+                                    0.05 * after_fresh
+                                } else {
+                                    0.0
+                                };
+                                1.0 + 0.01 * c as f64 + noise(p * 24 + c) + rise
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                let mut tau = vec![0.04; 8];
+                tau[5] += ((0.01 * after) / 0.04).round() * 0.04;
+                tactile_core::Frame {
+                    time_s: t as f64 / 200.0,
+                    pads,
+                    joint_positions: vec![0.0, q, q / 3.0, 0.0, q, q / 3.0, q, q / 3.0],
+                    joint_torques: tau,
+                }
+            })
+            .collect();
+        Recording {
+            device: "test hand".into(),
+            object: None,
+            action: tactile_core::Action {
+                primitive: "squeeze".into(),
+                configuration: vec![1.0],
+                speed: 1.0,
+            },
+            trial: 0,
+            frames,
+        }
+    }
+
+    #[test]
+    fn contact_bad_recordings_are_typed_errors() {
+        let l = HandLayout::barrett();
+        let p = ContactParams::default();
+        let mut empty = closing(10, None);
+        empty.frames.clear();
+        assert!(matches!(
+            detect_contact(&empty, &l, &p, None),
+            Err(Error::Empty { .. })
+        ));
+        // the hand never moves
+        let mut still = closing(300, None);
+        for f in &mut still.frames {
+            f.joint_positions = vec![0.0; 8];
+        }
+        assert!(matches!(
+            detect_contact(&still, &l, &p, None),
+            Err(Error::InvalidParam { name, .. }) if name == "motion"
+        ));
+        // too short after the motion start (51 + 40 frames needed)
+        assert!(matches!(
+            detect_contact(&closing(80, None), &l, &p, None),
+            Err(Error::InvalidParam { name, .. }) if name == "recording"
+        ));
+        // a NaN taxel names its frame
+        let mut nan = closing(300, Some(150));
+        nan.frames[120].pads[3].values[7] = f64::NAN;
+        assert!(matches!(
+            detect_contact(&nan, &l, &p, None),
+            Err(Error::NonFinite {
+                row: 120,
+                col: 7,
+                ..
+            })
+        ));
+        let mut nan = closing(300, Some(150));
+        nan.frames[60].joint_torques[5] = f64::INFINITY;
+        assert!(matches!(
+            detect_contact(&nan, &l, &p, None),
+            Err(Error::NonFinite {
+                row: 60,
+                col: 5,
+                ..
+            })
+        ));
+        // a layout the frames do not have
+        let mut wide = HandLayout::barrett();
+        wide.shared_pads = vec![4];
+        assert!(matches!(
+            detect_contact(&closing(300, None), &wide, &p, None),
+            Err(Error::ShapeMismatch { .. })
+        ));
+        let none = HandLayout {
+            fingers: vec![],
+            shared_pads: vec![0],
+        };
+        assert!(detect_contact(&closing(300, None), &none, &p, None).is_err());
+        // bad settings and speed
+        let bad = ContactParams {
+            stall_fraction: 1.0,
+            ..p
+        };
+        assert!(detect_contact(&closing(300, None), &l, &bad, None).is_err());
+        let bad = ContactParams {
+            pad_h: f64::NAN,
+            ..p
+        };
+        assert!(detect_contact(&closing(300, None), &l, &bad, None).is_err());
+        assert!(detect_contact(&closing(300, None), &l, &p, Some(-1.0)).is_err());
+    }
+
+    #[test]
+    fn contact_is_found_near_the_true_onset_and_free_motion_is_no_contact() {
+        let l = HandLayout::barrett();
+        let p = ContactParams::default();
+        let rec = closing(400, Some(200));
+        let on = detect_contact(&rec, &l, &p, None).unwrap();
+        assert_eq!(on.motion_start, 51);
+        assert!((200..=215).contains(&on.step), "{on:?}");
+        assert!(on.alarm_step >= on.step);
+        // the speed does not change the CUSUM cues
+        assert_eq!(
+            detect_contact(&rec, &l, &p, Some(1.0)).unwrap().step,
+            on.step
+        );
+        // no contact, the fingers keep moving: nothing fires
+        let err = detect_contact(&closing(400, None), &l, &p, None).unwrap_err();
+        assert!(err.to_string().contains("no contact"), "{err}");
+    }
+
+    #[test]
+    fn a_stalling_base_joint_is_a_contact_cue() {
+        let l = HandLayout::barrett();
+        let p = ContactParams::default();
+        let mut rec = closing(400, None);
+        // F3's base stops at frame 300 (the TorqueSwitch blocks it), nothing else changes
+        let q300 = rec.frames[300].joint_positions[6];
+        for f in &mut rec.frames[300..] {
+            f.joint_positions[6] = q300;
+        }
+        let on = detect_contact(&rec, &l, &p, None).unwrap();
+        assert_eq!(on.cue, ContactCue::BaseStall { finger: 2 });
+        assert_eq!(on.step, 301);
+        // with the commanded speed: 0.005 rad per frame at 200 Hz is 1 rad/s
+        assert_eq!(detect_contact(&rec, &l, &p, Some(1.0)).unwrap().step, 301);
     }
 
     proptest::proptest! {
