@@ -8,9 +8,7 @@
 //!     [--epochs N] [--lr X] [--sgd-lr X] [--hidden N] [--decimate N] [--quick] dataset...
 //! ```
 
-use tactile_eval::reproduce::paper3::{
-    self, DEVELOPMENT_SEED, Protocol, simulate, table_3_1,
-};
+use tactile_eval::reproduce::paper3::{self, DEVELOPMENT_SEED, Protocol, simulate, table_3_1};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -19,7 +17,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     while let Some(a) = args.next() {
         let mut val = || args.next().ok_or(format!("{a} needs a value"));
         match a.as_str() {
-            "--quick" => p = Protocol { only: p.only.clone(), ..Protocol::quick() },
+            "--quick" => {
+                p = Protocol {
+                    only: p.only.clone(),
+                    ..Protocol::quick()
+                }
+            }
             "--epochs" => {
                 let e: usize = val()?.parse()?;
                 p.epochs_classes = e;

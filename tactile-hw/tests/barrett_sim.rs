@@ -328,10 +328,18 @@ fn a_new_session_keeps_the_hand_and_restarts_the_noise() {
             sim.new_session(s);
         }
         sim.place(foam("RL4040"));
-        let r = sim.execute(&squeeze(Configuration::Lateral, Speed::Fast)).unwrap();
+        let r = sim
+            .execute(&squeeze(Configuration::Lateral, Speed::Fast))
+            .unwrap();
         let n = 80.0;
         let mean: Vec<f64> = (0..r.frames[0].pads[1].values.len())
-            .map(|c| r.frames[..80].iter().map(|f| f.pads[1].values[c]).sum::<f64>() / n)
+            .map(|c| {
+                r.frames[..80]
+                    .iter()
+                    .map(|f| f.pads[1].values[c])
+                    .sum::<f64>()
+                    / n
+            })
             .collect();
         (r, mean)
     };
@@ -341,7 +349,12 @@ fn a_new_session_keeps_the_hand_and_restarts_the_noise() {
     assert_ne!(a, b, "another session draws other noise");
     let dist = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| (p - q).abs()).sum::<f64>();
     // the same hand's offsets agree far better than another hand's
-    assert!(dist(&ma, &mb) * 3.0 < dist(&ma, &mc), "{} {}", dist(&ma, &mb), dist(&ma, &mc));
+    assert!(
+        dist(&ma, &mb) * 3.0 < dist(&ma, &mc),
+        "{} {}",
+        dist(&ma, &mb),
+        dist(&ma, &mc)
+    );
     let (d, _) = idle(3, Some(10));
     assert_eq!(a, d);
 }

@@ -651,11 +651,7 @@ impl BarrettSim {
                 ),
             ));
         }
-        let block = self.block(
-            &placed,
-            squeeze.configuration,
-            self.placement(self.trial),
-        );
+        let block = self.block(&placed, squeeze.configuration, self.placement(self.trial));
         let dt = 1.0 / self.spec.publish_hz;
         let speed = squeeze.speed.rad_s();
         let idle = (self.config.idle_s * self.spec.publish_hz).round() as usize;

@@ -48,7 +48,9 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
-use tactile_core::{FittedSequenceClassifier, FittedSequenceRegressor, Gripper, ParamGuard, Recording};
+use tactile_core::{
+    FittedSequenceClassifier, FittedSequenceRegressor, Gripper, ParamGuard, Recording,
+};
 use tactile_hw::barrett::materials::{BarrettObject, Foam, FoamSample, foams, objects};
 use tactile_hw::barrett::primitives::{Configuration, Speed, Squeeze};
 use tactile_hw::barrett::{BarrettSim, BarrettSpec, joint};
@@ -82,12 +84,12 @@ pub enum Channels {
 }
 
 impl Channels {
-    /// Column ranges of the full 107-channel sequence kept.
-    fn keep(self) -> Vec<std::ops::Range<usize>> {
+    /// Columns of the full 107-channel sequence kept (each set is contiguous).
+    fn keep(self) -> std::ops::Range<usize> {
         match self {
-            Channels::All => vec![0..107],
-            Channels::TactileOnly => vec![0..104],
-            Channels::TorqueOnly => vec![96..107],
+            Channels::All => 0..107,
+            Channels::TactileOnly => 0..104,
+            Channels::TorqueOnly => 96..107,
         }
     }
 
@@ -592,17 +594,24 @@ pub fn table_3_1(
     let mae = |k: &str| reference.and_then(|r| r["results_mae_hpa"][k].as_f64());
     let objs = objects();
     let fs = foams();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7AB1E_31);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x07AB_1E31);
     // the validation measurements of the same-action datasets: `validation_per_class` of
     // each class, drawn once per (item, action)
     let mut val_pick: BTreeMap<(&'static str, (u8, u64)), Vec<usize>> = BTreeMap::new();
-    let key = |s: Squeeze| (s.configuration.id(), (s.speed.rad_s() * 10.0).round() as u64);
+    let key = |s: Squeeze| {
+        (
+            s.configuration.id(),
+            (s.speed.rad_s() * 10.0).round() as u64,
+        )
+    };
     for m in &lib.measurements {
-        val_pick.entry((m.label, key(m.squeeze))).or_insert_with(|| {
-            let mut t: Vec<usize> = (0..protocol.measurements).collect();
-            t.shuffle(&mut rng);
-            t
-        });
+        val_pick
+            .entry((m.label, key(m.squeeze)))
+            .or_insert_with(|| {
+                let mut t: Vec<usize> = (0..protocol.measurements).collect();
+                t.shuffle(&mut rng);
+                t
+            });
     }
     let is_val = |m: &Measurement, per_class: usize, n_actions: usize| -> bool {
         // a class spread over `n_actions` actions gives per_class / n_actions of each
@@ -684,11 +693,7 @@ pub fn table_3_1(
             fva.clone(),
             vec![],
             pct(key),
-            if ch == Channels::All {
-                "4.5"
-            } else {
-                "4.6"
-            },
+            if ch == Channels::All { "4.5" } else { "4.6" },
         );
     }
     // the same-action object datasets
@@ -711,8 +716,18 @@ pub fn table_3_1(
         );
     }
     // knowledge transfer: train on one action set, validate on another (and switched)
-    let transfers: [(&str, Vec<Squeeze>, Vec<Squeeze>, bool, Option<&str>, Option<&str>, &str);
-        6] = [
+    // (name, training actions, validation actions, lateral labels only, the thesis's keys
+    // of the dataset and of its `s` variant, figure)
+    type Transfer<'a> = (
+        &'a str,
+        Vec<Squeeze>,
+        Vec<Squeeze>,
+        bool,
+        Option<&'a str>,
+        Option<&'a str>,
+        &'a str,
+    );
+    let transfers: [Transfer<'_>; 6] = [
         (
             "objects1",
             vec![squeeze(1, 0.3)],
@@ -904,7 +919,12 @@ pub fn table_3_1(
     );
     for (name, actions, key, fig) in [
         ("experiment", &both[..], "all_foams_both_configs", "4.17"),
-        ("experiment_a1", &opposite[..], "all_foams_opposite", "4.18a"),
+        (
+            "experiment_a1",
+            &opposite[..],
+            "all_foams_opposite",
+            "4.18a",
+        ),
         ("experiment_a3", &lateral[..], "all_foams_lateral", "4.18b"),
     ] {
         push(
@@ -969,11 +989,11 @@ fn subset(lib: &Library, idx: &[usize], channels: Channels) -> Vec<Array2<f64>> 
     idx.iter()
         .map(|&i| {
             let s = &lib.measurements[i].sequence;
-            if keep.len() == 1 && keep[0] == (0..107) {
+            if keep == (0..107) {
                 return s.clone();
             }
-            let cols: Vec<usize> = keep.iter().flat_map(|r| r.clone()).collect();
-            s.select(ndarray::Axis(1), &cols)
+            s.slice_axis(ndarray::Axis(1), ndarray::Slice::from(keep.clone()))
+                .to_owned()
         })
         .collect()
 }
@@ -982,12 +1002,7 @@ fn subset(lib: &Library, idx: &[usize], channels: Channels) -> Vec<Array2<f64>> 
 ///
 /// # Errors
 /// A dataset without training data or with one class; LSTM errors.
-pub fn run_dataset(
-    lib: &Library,
-    ds: &Dataset,
-    protocol: &Protocol,
-    seed: u64,
-) -> Result<Outcome> {
+pub fn run_dataset(lib: &Library, ds: &Dataset, protocol: &Protocol, seed: u64) -> Result<Outcome> {
     let t0 = std::time::Instant::now();
     let fs = foams();
     let foam_of = |label: &str| fs.iter().find(|f| f.name == label);
@@ -1002,7 +1017,9 @@ pub fn run_dataset(
                 Task::Intervals(p) => (
                     p.bin_names(),
                     Box::new(move |i| {
-                        foam_of(label(i)).and_then(|f| p.bin(f)).unwrap_or(usize::MAX)
+                        foam_of(label(i))
+                            .and_then(|f| p.bin(f))
+                            .unwrap_or(usize::MAX)
                     }),
                 ),
                 _ => {
@@ -1228,8 +1245,18 @@ pub fn action_selection(outcomes: &[Outcome]) -> Vec<Finding> {
     if let (Some(a1), Some(a3)) = (s("stiffbin3"), s("stiffbin4")) {
         out.push(Finding {
             question: "elasticity interval of unseen foams: which configuration?".into(),
-            evidence: format!("stiffbin3 (1, 0.3) {} % vs stiffbin4 (3, 0.3) {} %", f(a1), f(a3)),
-            answer: pick(a1, a3, "configuration 1 (opposite)", "configuration 3 (lateral)", 5.0),
+            evidence: format!(
+                "stiffbin3 (1, 0.3) {} % vs stiffbin4 (3, 0.3) {} %",
+                f(a1),
+                f(a3)
+            ),
+            answer: pick(
+                a1,
+                a3,
+                "configuration 1 (opposite)",
+                "configuration 3 (lateral)",
+                5.0,
+            ),
             thesis: "no configuration superior".into(),
         });
     }
@@ -1278,7 +1305,13 @@ pub fn action_selection(outcomes: &[Outcome]) -> Vec<Finding> {
         out.push(Finding {
             question: "elasticity regression (training fit): which configuration?".into(),
             evidence: format!("MAE (1, 0.3) {} hPa vs (3, 0.3) {} hPa", f(a1), f(a3)),
-            answer: pick(a3, a1, "configuration 1 (opposite)", "configuration 3 (lateral)", 0.5),
+            answer: pick(
+                a3,
+                a1,
+                "configuration 1 (opposite)",
+                "configuration 3 (lateral)",
+                0.5,
+            ),
             thesis: "consistent across configurations (4.17 vs 4.40)".into(),
         });
     }

@@ -8,7 +8,7 @@ use std::time::Instant;
 use serde::Serialize;
 use tactile_core::Gripper;
 use tactile_hw::barrett::kinematics::palm_distance_mm;
-use tactile_hw::barrett::materials::{foams, FoamSample};
+use tactile_hw::barrett::materials::{FoamSample, foams};
 use tactile_hw::barrett::{BarrettSim, BarrettSpec};
 
 use super::{
@@ -117,9 +117,8 @@ fn per_item_md(o: &Outcome) -> String {
 }
 
 fn findings_md(f: &[Finding]) -> String {
-    let mut t = String::from(
-        "| question | our numbers | our answer | the thesis |\n|---|---|---|---|\n",
-    );
+    let mut t =
+        String::from("| question | our numbers | our answer | the thesis |\n|---|---|---|---|\n");
     for x in f {
         let _ = writeln!(
             t,
@@ -147,7 +146,8 @@ fn squeeze_figures(
             continue;
         };
         let sample: FoamSample = lib.samples[k].clone();
-        let mut sim = BarrettSim::new(spec.clone(), opts.seed ^ 0x5EED_F16).map_err(EvalError::Core)?;
+        let mut sim =
+            BarrettSim::new(spec.clone(), opts.seed ^ 0x05EE_DF16).map_err(EvalError::Core)?;
         sim.place(sample);
         let rec = sim
             .execute(&squeeze(c, s).to_action())
@@ -204,7 +204,11 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
             let f = dir.join(format!("confusion_{}.svg", o.name));
             report::confusion_heatmap_svg(
                 &f,
-                &format!("{}: {:.2} % (simulated Barrett, LSTM)", o.name, o.accuracy_percent.unwrap_or(f64::NAN)),
+                &format!(
+                    "{}: {:.2} % (simulated Barrett, LSTM)",
+                    o.name,
+                    o.accuracy_percent.unwrap_or(f64::NAN)
+                ),
                 &o.classes,
                 &cm.row_percent(),
                 opts.force,
@@ -317,7 +321,12 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
     let _ = writeln!(md, "## Choices left open by Table 3.1 (seeded)\n");
     for d in &datasets {
         if !d.unseen.is_empty() {
-            let _ = writeln!(md, "- {}: never-before-seen foams {}", d.name, d.unseen.join(", "));
+            let _ = writeln!(
+                md,
+                "- {}: never-before-seen foams {}",
+                d.name,
+                d.unseen.join(", ")
+            );
         }
     }
     let _ = writeln!(

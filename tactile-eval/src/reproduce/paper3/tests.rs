@@ -68,7 +68,10 @@ fn sequences_average_runs_of_messages_and_keep_107_channels() {
         assert!((s8[[0, c]] - mean).abs() < 1e-12);
     }
     // the joints are in columns 96..104, the tip torques in 104..107
-    assert_eq!(s1[[0, 96 + joint::F3_BASE]], rec.frames[t0].joint_positions[joint::F3_BASE]);
+    assert_eq!(
+        s1[[0, 96 + joint::F3_BASE]],
+        rec.frames[t0].joint_positions[joint::F3_BASE]
+    );
     assert_eq!(s1[[0, 106]], rec.frames[t0].joint_torques[joint::F3_TIP]);
     // nothing after the start, and a frame of another layout, are typed errors
     assert!(matches!(
@@ -121,7 +124,11 @@ fn table_3_1_follows_the_rules_and_every_dataset_trains() {
         assert!(d.train.iter().all(|i| !d.val.contains(i)), "{}", d.name);
         for &i in &d.train {
             let m = &lib.measurements[i];
-            assert!(d.train_actions.contains(&action_tuple(m.squeeze)), "{}", d.name);
+            assert!(
+                d.train_actions.contains(&action_tuple(m.squeeze)),
+                "{}",
+                d.name
+            );
         }
     }
     assert_eq!(labels(&by("action1-03").val).len(), 9);
@@ -142,11 +149,21 @@ fn table_3_1_follows_the_rules_and_every_dataset_trains() {
         });
     }
     let new = labels(&by("stiffregres_new").train);
-    assert!(["N4072", "T1820", "RP50080"].iter().all(|m| !new.contains(m)));
+    assert!(
+        ["N4072", "T1820", "RP50080"]
+            .iter()
+            .all(|m| !new.contains(m))
+    );
     assert!(labels(&by("stiffregres_old").train).contains(&"N4072"));
     assert!(by("experiment").val.is_empty());
     // one of each task trains end to end
-    for n in ["action3-03", "foams_torque_only", "densebin3", "stiffregres_new", "experiment_a3"] {
+    for n in [
+        "action3-03",
+        "foams_torque_only",
+        "densebin3",
+        "stiffregres_new",
+        "experiment_a3",
+    ] {
         let o = run_dataset(&lib, by(n), &p, 1).unwrap();
         assert_eq!(o.n_train, by(n).train.len());
         match o.task {
@@ -196,7 +213,14 @@ fn dbg_lengths() {
     let lib = simulate(&p, 5).unwrap();
     for m in &lib.measurements {
         if m.trial == 0 {
-            println!("{:12} {:?} len {} raw {} onset {}", m.label, action_tuple(m.squeeze), m.sequence.nrows(), m.raw_frames, m.true_onset);
+            println!(
+                "{:12} {:?} len {} raw {} onset {}",
+                m.label,
+                action_tuple(m.squeeze),
+                m.sequence.nrows(),
+                m.raw_frames,
+                m.true_onset
+            );
         }
     }
 }
