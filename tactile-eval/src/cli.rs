@@ -75,6 +75,8 @@ pub struct DataSource {
     pub npy_kind: NpyKind,
     /// The array is (N, C, T).
     pub channels_first: bool,
+    /// Flatten extra channel axes (e.g. (N, fingers, electrodes, T)) into one.
+    pub flatten_channel_axes: bool,
 }
 
 /// `tactile eval` arguments.
@@ -168,6 +170,7 @@ pub fn load(src: &DataSource) -> std::result::Result<Dataset, CliError> {
         opts.class_col = src.label_col.clone();
         opts.group_col = src.group_col.clone();
         opts.channels_first = src.channels_first;
+        opts.flatten_channel_axes = src.flatten_channel_axes;
         io::read_npy_dataset(&src.data, labels, &opts).map_err(classify)
     } else if is_json(&src.data) {
         io::read_dataset(&src.data).map_err(classify)

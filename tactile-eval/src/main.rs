@@ -96,6 +96,10 @@ struct DataArgs {
     /// The `.npy` array is (N, C, T) instead of (N, T, C).
     #[arg(long)]
     channels_first: bool,
+    /// Flatten every axis but the sample (and time) axis into one channel axis, row-major:
+    /// e.g. phac2's electrodes (N, 2 fingers, 19, T) become 38 channels.
+    #[arg(long)]
+    flatten_channel_axes: bool,
 }
 
 #[derive(Debug, Args)]
@@ -260,5 +264,6 @@ fn to_source(d: &DataArgs) -> cli::DataSource {
             NpyKindArg::Images => tactile_eval::io::NpyKind::Images,
         },
         channels_first: d.channels_first,
+        flatten_channel_axes: d.flatten_channel_axes,
     }
 }

@@ -71,6 +71,7 @@ fn taislab_flat() -> TabularDataset {
         group_col: None,
         npy_kind: NpyKind::Images,
         channels_first: false,
+        flatten_channel_axes: false,
     };
     to_tabular(load(&src).expect("read the TaISLab images")).expect("flatten")
 }
