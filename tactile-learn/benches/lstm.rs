@@ -32,6 +32,7 @@ fn bench(cr: &mut Criterion) {
             batch_size: 32,
             epochs: 1,
             seed: 0,
+            standardize: false,
         },
         ..LstmParams::default()
     }

@@ -34,7 +34,7 @@ use ndarray::{Array1, Array2, array};
 use tactile_core::testkit::{
     SequenceChecks, check_sequence_classifier, check_sequence_regressor, easy_sequence_problem,
 };
-use tactile_core::{Error, ParamGuard, SequenceClassifier};
+use tactile_core::{Error, ParamGuard, SequenceClassifier, SequenceRegressor};
 use tactile_learn::lstm::{
     Architecture, ClassWeight, FittedLstm, LstmParams, LstmRegressorParams, LstmWeights, Optimizer,
 };
@@ -93,6 +93,7 @@ fn small() -> Architecture {
         batch_size: 8,
         epochs: 40,
         seed: 3,
+        standardize: false,
     }
 }
 
@@ -180,4 +181,84 @@ fn bad_input_gives_typed_errors() {
     ));
     // an all-zero sequence is data and gets a prediction
     assert_eq!(m.predict(&[Array2::zeros((5, 3))]).unwrap().len(), 1);
+}
+
+#[test]
+fn standardize_makes_training_invariant_to_channel_scale_and_keeps_raw_inputs() {
+    // the same problem with every channel as 1000 x + 5000: standardised training sees
+    // identical inputs, so the two fitted models (which take raw inputs: the scaling is folded
+    // into their input kernels) predict the same probabilities
+    let (x, y, _) = easy_sequence_problem(&[0, 1, 2], 4);
+    let big: Vec<Array2<f64>> = x.iter().map(|s| s.mapv(|v| 1000.0 * v + 5000.0)).collect();
+    let clf = LstmParams {
+        arch: Architecture {
+            epochs: 15,
+            standardize: true,
+            ..small()
+        },
+        optimizer: adam(0.01),
+        ..LstmParams::default()
+    }
+    .check()
+    .unwrap();
+    let a = clf.fit(&x, &y).unwrap().scores(&x).unwrap().values;
+    let b = clf.fit(&big, &y).unwrap().scores(&big).unwrap().values;
+    let worst = a
+        .iter()
+        .zip(b.iter())
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst}");
+    // without it the raw 1000 x + 5000 inputs saturate the gates: another model
+    let raw = LstmParams {
+        arch: Architecture {
+            epochs: 15,
+            ..small()
+        },
+        optimizer: adam(0.01),
+        ..LstmParams::default()
+    }
+    .check()
+    .unwrap();
+    let c = raw.fit(&big, &y).unwrap().scores(&big).unwrap().values;
+    let diff = a
+        .iter()
+        .zip(c.iter())
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    assert!(diff > 1e-3, "{diff}");
+    let reg = LstmRegressorParams {
+        arch: Architecture {
+            epochs: 10,
+            standardize: true,
+            ..small()
+        },
+        ..LstmRegressorParams::default()
+    }
+    .check()
+    .unwrap();
+    let t: Vec<f64> = y.iter().map(|&c| c as f64).collect();
+    let pa = reg.fit(&x, &t).unwrap().predict(&x).unwrap();
+    let pb = reg.fit(&big, &t).unwrap().predict(&big).unwrap();
+    let worst = pa
+        .iter()
+        .zip(&pb)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst}");
+}
+
+#[test]
+fn standardized_classifier_conforms() {
+    let clf = LstmParams {
+        arch: Architecture {
+            standardize: true,
+            ..small()
+        },
+        optimizer: adam(0.01),
+        ..LstmParams::default()
+    }
+    .check()
+    .unwrap();
+    check_sequence_classifier(&clf, &SequenceChecks::default());
 }

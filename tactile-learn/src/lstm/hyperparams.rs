@@ -132,6 +132,11 @@ pub struct Architecture {
     pub epochs: usize,
     /// Seed of the initialisation and of the per-epoch shuffling.
     pub seed: u64,
+    /// Standardise every input channel over the training frames (mean 0, sd 1; a constant
+    /// channel is only centred) while training. The scaling is folded into the fitted input
+    /// kernel and gate biases afterwards, so the model takes raw sequences and its file is
+    /// unchanged. Off by default: the thesis fed raw values.
+    pub standardize: bool,
 }
 
 impl Default for Architecture {
@@ -142,6 +147,7 @@ impl Default for Architecture {
             batch_size: 32,
             epochs: 100,
             seed: 0,
+            standardize: false,
         }
     }
 }

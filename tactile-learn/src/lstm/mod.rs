@@ -33,7 +33,7 @@
 //!     .collect();
 //! let y: Vec<usize> = (0..8).map(|i| i % 2).collect();
 //! let p = LstmParams {
-//!     arch: Architecture { hidden: 8, dense: 8, batch_size: 4, epochs: 60, seed: 1 },
+//!     arch: Architecture { hidden: 8, dense: 8, batch_size: 4, epochs: 60, seed: 1, standardize: false },
 //!     optimizer: Optimizer::Adam { learning_rate: 0.02, beta1: 0.9, beta2: 0.999, epsilon: 1e-8, amsgrad: true },
 //!     ..LstmParams::default()
 //! };

@@ -177,7 +177,92 @@ pub(crate) fn epoch_batches(lens: &[usize], batch: usize, rng: &mut ChaCha8Rng) 
 
 /// Mini-batch training of a freshly initialised network; the loss of an epoch is the
 /// mean of its batch losses.
+/// Per-channel mean and standard deviation over every frame of `sequences` (sd 1 for a
+/// constant channel).
+fn channel_stats(sequences: &[Array2<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let c = sequences[0].ncols();
+    let n: usize = sequences.iter().map(|s| s.nrows()).sum();
+    let mut mean = vec![0.0; c];
+    for s in sequences {
+        for row in s.rows() {
+            for (m, v) in mean.iter_mut().zip(row) {
+                *m += v;
+            }
+        }
+    }
+    mean.iter_mut().for_each(|m| *m /= n as f64);
+    let mut var = vec![0.0; c];
+    for s in sequences {
+        for row in s.rows() {
+            for ((q, v), m) in var.iter_mut().zip(row).zip(&mean) {
+                *q += (v - m) * (v - m);
+            }
+        }
+    }
+    let sd = var
+        .into_iter()
+        .map(|q| {
+            let sd = (q / n as f64).sqrt();
+            if sd > 1e-12 * (1.0 + mean.iter().fold(0.0f64, |a, m| a.max(m.abs()))) {
+                sd
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    (mean, sd)
+}
+
+/// Fold the input scaling `x' = (x − μ) / σ` into the input kernel and the gate biases
+/// (`to_raw`), or take it back out (`!to_raw`, for a warm start given in raw units).
+fn fold_scaling(w: &mut LstmWeights, mean: &[f64], sd: &[f64], to_raw: bool) {
+    for (c, (m, s)) in mean.iter().zip(sd).enumerate() {
+        let mut row = w.kernel.row_mut(c);
+        if to_raw {
+            row.mapv_inplace(|k| k / s);
+            // b_raw = b − Σ_c μ_c · W_raw[c, :]
+            w.bias.scaled_add(-m, &row);
+        } else {
+            // b_std = b_raw + Σ_c μ_c · W_raw[c, :], then W_std = σ W_raw
+            w.bias.scaled_add(*m, &row);
+            row.mapv_inplace(|k| k * s);
+        }
+    }
+}
+
 fn train(
+    arch: &Architecture,
+    opt: Optimizer,
+    sequences: &[Array2<f64>],
+    head: &dyn Head,
+    init: Option<LstmWeights>,
+) -> Result<Trained> {
+    if !arch.standardize {
+        return train_raw(arch, opt, sequences, head, init);
+    }
+    let (mean, sd) = channel_stats(sequences);
+    let scaled: Vec<Array2<f64>> = sequences
+        .iter()
+        .map(|s| {
+            let mut z = s.clone();
+            for mut row in z.rows_mut() {
+                for ((v, m), d) in row.iter_mut().zip(&mean).zip(&sd) {
+                    *v = (*v - m) / d;
+                }
+            }
+            z
+        })
+        .collect();
+    let init = init.map(|mut w| {
+        fold_scaling(&mut w, &mean, &sd, false);
+        w
+    });
+    let mut t = train_raw(arch, opt, &scaled, head, init)?;
+    fold_scaling(&mut t.weights, &mean, &sd, true);
+    Ok(t)
+}
+
+fn train_raw(
     arch: &Architecture,
     opt: Optimizer,
     sequences: &[Array2<f64>],

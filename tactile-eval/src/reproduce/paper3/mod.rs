@@ -312,6 +312,8 @@ impl Protocol {
             batch_size: self.batch_size,
             epochs,
             seed,
+            // raw values, as the thesis fed them
+            standardize: false,
         }
     }
 }
@@ -1289,7 +1291,17 @@ pub fn action_selection(outcomes: &[Outcome]) -> Vec<Finding> {
                 up.len(),
                 wins
             ),
-            answer: pick(mu, md, "train at the lower speed", "train at the higher speed", 3.0),
+            // a side wins only with the better mean and most of the pairs
+            answer: if mu > md + 3.0 && 2 * wins > up.len() {
+                "train at the lower speed".into()
+            } else if md > mu + 3.0 && 2 * wins < up.len() {
+                "train at the higher speed".into()
+            } else {
+                format!(
+                    "no consistent difference (the lower speed wins {wins} of {} pairs)",
+                    up.len()
+                )
+            },
             thesis: "train at the lower speed (all five pairs)".into(),
         });
     }

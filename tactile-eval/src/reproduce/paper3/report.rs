@@ -172,6 +172,11 @@ fn squeeze_figures(
             d.as_deref(),
             opts.force,
         )?);
+        if let Some(t0) = t0 {
+            let f = dir.join(format!("{stem}_active_map.svg"));
+            report::squeeze::active_taxel_map(&f, &rec, t0, sim.pads(), opts.force)?;
+            files.push(f);
+        }
     }
     Ok(files)
 }
@@ -365,8 +370,8 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
     }
     let _ = writeln!(
         md,
-        "Confusion matrices of the class datasets: `confusion_<dataset>.svg`. Squeeze plots (§3.2.3 plots \
-         3–6, 9): `squeeze_*.svg`.\n\nTotal {seconds:.1} s on this machine.\n"
+        "Confusion matrices of the class datasets: `confusion_<dataset>.svg`. Squeeze plots (§3.2.3's ten plot \
+         types; compression only in the lateral configuration): `squeeze_*.svg`.\n\nTotal {seconds:.1} s on this machine.\n"
     );
     report::write_markdown(&md_path, &md, opts.force)?;
     files.push(md_path);

@@ -203,7 +203,28 @@ fn action_selection_compares_only_what_ran() {
     assert_eq!(f.len(), 2);
     assert!(f[0].answer.contains("configuration 1"), "{:?}", f[0]);
     let f = action_selection(&[o("objects1", 80.0), o("objects1s", 79.0)]);
-    assert!(f[0].answer.contains("no clear difference"), "{:?}", f[0]);
+    assert!(
+        f[0].answer.contains("no consistent difference"),
+        "{:?}",
+        f[0]
+    );
+    // a better mean carried by one pair out of three is not a consistent difference
+    let f = action_selection(&[
+        o("objects1", 100.0),
+        o("objects1s", 50.0),
+        o("objects3", 70.0),
+        o("objects3s", 72.0),
+        o("objects4", 70.0),
+        o("objects4s", 71.0),
+    ]);
+    assert!(f[0].answer.contains("1 of 3"), "{:?}", f[0]);
+    let f = action_selection(&[
+        o("objects1", 90.0),
+        o("objects1s", 60.0),
+        o("objects3", 80.0),
+        o("objects3s", 70.0),
+    ]);
+    assert_eq!(f[0].answer, "train at the lower speed");
 }
 
 #[test]
