@@ -188,7 +188,7 @@ fn bad_input_exits_2_with_one_line() {
 }
 
 #[test]
-fn devices_lists_plugins_and_reproduce_reports_missing_papers() {
+fn devices_lists_plugins_and_every_papers_reproduction() {
     let o = tactile(&["devices"]);
     assert!(o.status.success());
     let s = String::from_utf8_lossy(&o.stdout);
@@ -205,11 +205,13 @@ fn devices_lists_plugins_and_reproduce_reports_missing_papers() {
     ] {
         assert!(s.contains(name), "devices does not list {name}:\n{s}");
     }
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().to_string_lossy().into_owned();
-    let o = tactile(&["reproduce", "paper3", "--out", &out]);
-    assert!(o.status.success());
-    assert!(String::from_utf8_lossy(&o.stdout).contains("not implemented"));
+    // every paper has a reproduction (paper 3's own run is tested in reproduce_paper3.rs)
+    for p in 1..=5 {
+        assert!(
+            s.contains(&format!("paper {p}: tactile reproduce paper{p}")),
+            "devices does not list paper {p}:\n{s}"
+        );
+    }
 }
 
 #[test]

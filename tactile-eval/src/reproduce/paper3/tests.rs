@@ -226,22 +226,3 @@ fn action_selection_compares_only_what_ran() {
     ]);
     assert_eq!(f[0].answer, "train at the lower speed");
 }
-
-#[test]
-#[ignore]
-fn dbg_lengths() {
-    let p = tiny();
-    let lib = simulate(&p, 5).unwrap();
-    for m in &lib.measurements {
-        if m.trial == 0 {
-            println!(
-                "{:12} {:?} len {} raw {} onset {}",
-                m.label,
-                action_tuple(m.squeeze),
-                m.sequence.nrows(),
-                m.raw_frames,
-                m.true_onset
-            );
-        }
-    }
-}
