@@ -53,9 +53,13 @@ fn a_small_run_writes_the_report_the_json_and_the_plots() {
     assert!(md.contains("| foams |") && md.contains("91.25"), "{md}");
     assert!(md.contains("never-before-seen foams"));
     assert!(md.contains("Action selection"));
+    // the detector's onset beside the true one, for the default check datasets run here
+    assert!(md.contains("automatic contact detector"), "{md}");
+    assert!(md.contains("| foams | "));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
     assert_eq!(json["outcomes"].as_array().unwrap().len(), 5);
+    assert_eq!(json["detected_onset"].as_array().unwrap().len(), 3);
     let acc = json["outcomes"][0]["accuracy_percent"].as_f64().unwrap();
     assert!((0.0..=100.0).contains(&acc));
     // the same seed again gives the same numbers; the second run must not overwrite

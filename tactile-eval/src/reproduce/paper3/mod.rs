@@ -18,8 +18,10 @@
 //!
 //! # The sequences (§2.4.1, §3.2.1)
 //! Each recording is truncated at first contact — the thesis clicked it by hand on the
-//! torque plot; here the simulator's true contact frame stands in for that hand pick — and
-//! the channels are passed unmodified, as the thesis did: the 96 taxels
+//! torque plot; here the simulator's true contact frame stands in for that hand pick
+//! ([`Onset::True`]; the report also trains a few datasets on sequences cut where
+//! [`tactile_features::grasp_series::detect_contact`] finds the contact, [`Onset::Detected`])
+//! — and the channels are passed unmodified, as the thesis did: the 96 taxels
 //! (palm, F1, F2, F3 × 24, N/cm², raw: uncalibrated offsets and all), the 8 joint positions
 //! (rad) and the 3 fingertip torques (N·m). One deviation, for cost: the thesis fed every
 //! 200 Hz message; here each run of `decimate` (8) messages is averaged into one step, the
@@ -69,6 +71,17 @@ pub use report::{run, run_protocol};
 /// and sizes were chosen; reports on any other seed (the CLI's default is 0) are on data
 /// that were not looked at while choosing.
 pub const DEVELOPMENT_SEED: u64 = 100;
+
+/// Where a sequence starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Onset {
+    /// The simulator's true first contact (stands in for the thesis's hand pick).
+    True,
+    /// [`tactile_features::grasp_series::detect_contact`] on the recording alone (with the
+    /// action's speed), the automatic detector.
+    Detected,
+}
 
 /// Which sensor channels the LSTM sees (§4.2.1's ablation omits one sensor kind; the joint
 /// positions stay in both).
@@ -210,6 +223,11 @@ pub struct Protocol {
     pub validation_per_class: usize,
     /// Messages averaged into one LSTM step (8: the taxels' 25 Hz).
     pub decimate: usize,
+    /// Where the sequences start.
+    pub onset: Onset,
+    /// Also train these datasets on sequences cut at the detector's onset (report section;
+    /// empty = skip).
+    pub detected_onset_check: Vec<String>,
     /// Foam datasheet tolerance (±15 %).
     pub tolerance: f64,
     /// LSTM hidden units.
@@ -239,6 +257,10 @@ impl Protocol {
             measurements: 10,
             validation_per_class: 4,
             decimate: 8,
+            onset: Onset::True,
+            detected_onset_check: ["foams", "stiffbin2", "stiffregres_old"]
+                .map(String::from)
+                .to_vec(),
             tolerance: 0.15,
             hidden: 64,
             dense: 64,
@@ -295,7 +317,12 @@ impl Protocol {
             }
         }
         let known: Vec<&str> = DATASET_NAMES.to_vec();
-        if let Some(bad) = self.only.iter().find(|n| !known.contains(&n.as_str())) {
+        if let Some(bad) = self
+            .only
+            .iter()
+            .chain(&self.detected_onset_check)
+            .find(|n| !known.contains(&n.as_str()))
+        {
             return err(
                 "only",
                 bad.clone(),
@@ -492,7 +519,19 @@ pub fn simulate(protocol: &Protocol, seed: u64) -> Result<Library> {
                             "the fingers never touched it",
                         ))
                     })?;
-                    let onset_used = true_onset;
+                    let onset_used = match protocol.onset {
+                        Onset::True => true_onset,
+                        Onset::Detected => {
+                            tactile_features::grasp_series::detect_contact(
+                                &rec,
+                                &tactile_features::grasp_series::HandLayout::barrett(),
+                                &Default::default(),
+                                Some(action.speed.rad_s()),
+                            )
+                            .map_err(EvalError::Core)?
+                            .step
+                        }
+                    };
                     let sequence = to_sequence(&rec, onset_used, protocol.decimate)?;
                     out.push(Measurement {
                         label: match item {
@@ -1192,6 +1231,14 @@ pub fn run_dataset(lib: &Library, ds: &Dataset, protocol: &Protocol, seed: u64) 
     }
 }
 
+/// A dataset's seed offset from its name (FNV-1a), so a dataset trains the same whatever
+/// else runs beside it.
+fn name_seed(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
 /// Train every dataset (two at a time on two cores: each fit is single-threaded).
 ///
 /// # Errors
@@ -1204,8 +1251,7 @@ pub fn run_all(
 ) -> Result<Vec<Outcome>> {
     datasets
         .par_iter()
-        .enumerate()
-        .map(|(k, ds)| run_dataset(lib, ds, protocol, seed.wrapping_add(1 + k as u64)))
+        .map(|ds| run_dataset(lib, ds, protocol, seed ^ name_seed(&ds.name)))
         .collect()
 }
 

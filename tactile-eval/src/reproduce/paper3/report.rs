@@ -12,7 +12,7 @@ use tactile_hw::barrett::materials::{FoamSample, foams};
 use tactile_hw::barrett::{BarrettSim, BarrettSpec};
 
 use super::{
-    DEVELOPMENT_SEED, Dataset, Finding, Library, Outcome, Protocol, Task, action_selection,
+    DEVELOPMENT_SEED, Dataset, Finding, Library, Onset, Outcome, Protocol, Task, action_selection,
     run_all, simulate, squeeze, table_3_1,
 };
 use crate::reproduce::{ReproduceOptions, Summary, load_reference, prepare_output};
@@ -198,6 +198,26 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
     let datasets = table_3_1(&lib, protocol, refv, seed);
     let outcomes = run_all(&lib, &datasets, protocol, seed)?;
     let findings = action_selection(&outcomes);
+    // the same datasets on sequences cut at the detector's onset
+    let detected = if protocol.detected_onset_check.is_empty() {
+        None
+    } else {
+        let pd = Protocol {
+            onset: Onset::Detected,
+            only: protocol.detected_onset_check.clone(),
+            detected_onset_check: Vec::new(),
+            ..protocol.clone()
+        };
+        let lib_d = simulate(&pd, seed)?;
+        let ds_d = table_3_1(&lib_d, &pd, refv, seed);
+        let out_d = run_all(&lib_d, &ds_d, &pd, seed)?;
+        let err: Vec<f64> = lib_d
+            .measurements
+            .iter()
+            .map(|m| m.onset_used as f64 - m.true_onset as f64)
+            .collect();
+        Some((out_d, err))
+    };
     let mut files = Vec::new();
 
     for o in &outcomes {
@@ -246,6 +266,7 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
         datasets: &'a [Dataset],
         outcomes: &'a [Outcome],
         action_selection: &'a [Finding],
+        detected_onset: Option<&'a [Outcome]>,
         foam_samples: Vec<(&'static str, f64, f64)>,
         seconds: f64,
     }
@@ -261,6 +282,7 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
         datasets: &datasets,
         outcomes: &outcomes,
         action_selection: &findings,
+        detected_onset: detected.as_ref().map(|d| d.0.as_slice()),
         foam_samples: lib
             .samples
             .iter()
@@ -323,6 +345,38 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
         "## Action selection (§4.6), from our numbers\n\n{}\n",
         findings_md(&findings)
     );
+    if let Some((out_d, err)) = &detected {
+        let mut abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
+        abs.sort_by(f64::total_cmp);
+        let q = |f: f64| abs[((abs.len() - 1) as f64 * f).round() as usize];
+        let early = err.iter().filter(|e| **e < -10.0).count();
+        let _ = writeln!(
+            md,
+            "## The automatic contact detector instead of the hand pick
+
+             `tactile_features::grasp_series::detect_contact` on each recording (with the action's speed):              |detected − true| median {:.0} frames ({:.0} ms), 90th percentile {:.0} frames, {} of {} more              than 10 frames early. The same datasets trained on sequences cut there:
+
+             | dataset | true onset | detected onset |
+|---|---:|---:|",
+            q(0.5),
+            q(0.5) * 5.0,
+            q(0.9),
+            early,
+            err.len()
+        );
+        for o in out_d {
+            let main = outcomes.iter().find(|m| m.name == o.name);
+            let v = |o: &Outcome| o.accuracy_percent.or(o.mae_hpa);
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} |",
+                o.name,
+                fmt_opt(main.and_then(v)),
+                fmt_opt(v(o))
+            );
+        }
+        let _ = writeln!(md);
+    }
     let _ = writeln!(md, "## Choices left open by Table 3.1 (seeded)\n");
     for d in &datasets {
         if !d.unseen.is_empty() {
