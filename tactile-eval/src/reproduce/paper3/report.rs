@@ -348,16 +348,19 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
     if let Some((out_d, err)) = &detected {
         let mut abs: Vec<f64> = err.iter().map(|e| e.abs()).collect();
         abs.sort_by(f64::total_cmp);
-        let q = |f: f64| abs[((abs.len() - 1) as f64 * f).round() as usize];
+        let q = |f: f64| {
+            abs.get((abs.len().saturating_sub(1) as f64 * f).round() as usize)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
         let early = err.iter().filter(|e| **e < -10.0).count();
         let _ = writeln!(
             md,
-            "## The automatic contact detector instead of the hand pick
-
-             `tactile_features::grasp_series::detect_contact` on each recording (with the action's speed):              |detected − true| median {:.0} frames ({:.0} ms), 90th percentile {:.0} frames, {} of {} more              than 10 frames early. The same datasets trained on sequences cut there:
-
-             | dataset | true onset | detected onset |
-|---|---:|---:|",
+            "## The automatic contact detector instead of the hand pick\n\n\
+             `tactile_features::grasp_series::detect_contact` on each recording (with the action's \
+             speed): |detected − true| median {:.0} frames ({:.0} ms), 90th percentile {:.0} frames, \
+             {} of {} more than 10 frames early. The same datasets trained on sequences cut there:\n\n\
+             | dataset | true onset | detected onset |\n|---|---:|---:|",
             q(0.5),
             q(0.5) * 5.0,
             q(0.9),
