@@ -578,6 +578,120 @@ pub fn eval(req: &EvalRequest) -> CliResult {
     Ok(())
 }
 
+/// `tactile import` arguments.
+#[derive(Debug, Clone)]
+pub struct ImportRequest {
+    /// A Barrett Hand recording: a ROS 1 `.bag` or an `.npz` of the topics.
+    pub input: PathBuf,
+    /// Output: a recordings file (`.jsonl`, optionally `.gz`) or an `.npz` of the topics.
+    pub out: PathBuf,
+    /// Object class (and instance) of the recording.
+    pub object: Option<String>,
+    /// Trial number.
+    pub trial: u32,
+    /// Largest gap between a tactile message and the nearest joint state, ms.
+    pub max_gap_ms: f64,
+    /// Leave out tactile messages without a joint state within `max_gap_ms` (listed) instead
+    /// of refusing the file.
+    pub drop_gaps: bool,
+    /// Overwrite an existing output file.
+    pub force: bool,
+}
+
+/// `tactile import`: read a Barrett Hand recording of the thesis's topics (paper 3) from a
+/// ROS 1 bag or an `.npz` and write it as a recordings file or an `.npz`; prints how the two
+/// topics were aligned.
+///
+/// # Errors
+/// Code 2 for an unknown extension, a file without the topics, a truncated or corrupt file,
+/// gaps between the topics (without `drop_gaps`), or an existing output without `force`.
+pub fn import(req: &ImportRequest) -> CliResult {
+    use crate::io::{
+        AlignOptions, BagOptions, GapPolicy, NpzKeys, NpzReadOptions, RecordingMeta,
+        read_barrett_bag, read_barrett_npz, write_barrett_npz, write_recordings,
+    };
+    let ext = |p: &std::path::Path| {
+        p.file_name()
+            .map(|n| n.to_string_lossy().to_lowercase())
+            .unwrap_or_default()
+    };
+    if !(req.max_gap_ms.is_finite() && req.max_gap_ms > 0.0) {
+        return Err(CliError::input(format!(
+            "--max-gap-ms {} must be positive",
+            req.max_gap_ms
+        )));
+    }
+    let align = AlignOptions {
+        max_gap_s: req.max_gap_ms * 1e-3,
+        gap_policy: if req.drop_gaps {
+            GapPolicy::Drop
+        } else {
+            GapPolicy::Error
+        },
+        ..AlignOptions::default()
+    };
+    let meta = RecordingMeta {
+        object: req.object.as_ref().map(|o| tactile_core::ObjectId {
+            class: o.clone(),
+            instance: o.clone(),
+        }),
+        trial: req.trial,
+        ..RecordingMeta::default()
+    };
+    let name = ext(&req.input);
+    let (rec, report) = if name.ends_with(".bag") {
+        read_barrett_bag(
+            &req.input,
+            &BagOptions {
+                meta,
+                align,
+                ..BagOptions::default()
+            },
+        )
+    } else if name.ends_with(".npz") {
+        read_barrett_npz(
+            &req.input,
+            &NpzReadOptions {
+                align,
+                // the file's own metadata unless the user names the object
+                meta: req.object.is_some().then_some(meta),
+                ..NpzReadOptions::default()
+            },
+        )
+    } else {
+        return Err(CliError::input(format!(
+            "{}: not a .bag or .npz Barrett Hand recording",
+            req.input.display()
+        )));
+    }
+    .map_err(|e| classify(e.into()))?;
+    let out = ext(&req.out);
+    if out.ends_with(".npz") {
+        write_barrett_npz(&req.out, &rec, &NpzKeys::default(), req.force)
+            .map_err(|e| classify(e.into()))?;
+    } else if out.ends_with(".jsonl") || out.ends_with(".jsonl.gz") {
+        write_recordings(&req.out, std::slice::from_ref(&rec), req.force).map_err(classify)?;
+    } else {
+        return Err(CliError::input(format!(
+            "{}: the output must be a .jsonl, .jsonl.gz or .npz file",
+            req.out.display()
+        )));
+    }
+    println!(
+        "{}: {} frames ({} tactile, {} joint-state messages; {} left out for gaps, {} joint states unused, {} out of order; largest gap {:.2} ms) -> {}",
+        req.input.display(),
+        report.n_frames,
+        report.n_reference,
+        report.n_other,
+        report.dropped_s.len(),
+        report.unused_other,
+        report.reordered,
+        report.max_gap_s * 1e3,
+        req.out.display()
+    );
+    Ok(())
+}
+
 /// `tactile export`: write a dataset as a CSV table the peers read, optionally with the
 /// test fold of every sample.
 ///

@@ -34,6 +34,35 @@ enum Command {
     Eval(EvalArgs),
     /// Convert a dataset file to a tabular CSV (for the Python peers), optionally with folds.
     Export(ExportArgs),
+    /// Read a Barrett Hand recording (ROS 1 .bag or .npz of the paper-3 topics) and write it
+    /// as a recordings file (.jsonl) or an .npz.
+    Import(ImportArgs),
+}
+
+#[derive(Debug, Args)]
+struct ImportArgs {
+    /// Input: a ROS 1 `.bag` (`/joint_states` + `/bhand_node/tact_array`) or an `.npz`.
+    #[arg(long)]
+    input: PathBuf,
+    /// Output: `.jsonl` / `.jsonl.gz` (tactile recordings) or `.npz`.
+    #[arg(long)]
+    out: PathBuf,
+    /// Object class of the recording.
+    #[arg(long)]
+    object: Option<String>,
+    /// Trial number.
+    #[arg(long, default_value_t = 0)]
+    trial: u32,
+    /// Largest gap between a tactile message and the nearest joint state, ms.
+    #[arg(long, default_value_t = 7.5)]
+    max_gap_ms: f64,
+    /// Leave out (and count) tactile messages without a joint state within the gap instead of
+    /// refusing the file.
+    #[arg(long)]
+    drop_gaps: bool,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -215,6 +244,15 @@ fn main() -> ExitCode {
                 force: a.force,
             }),
         },
+        Command::Import(a) => cli::import(&cli::ImportRequest {
+            input: a.input,
+            out: a.out,
+            object: a.object,
+            trial: a.trial,
+            max_gap_ms: a.max_gap_ms,
+            drop_gaps: a.drop_gaps,
+            force: a.force,
+        }),
         Command::Export(a) => cli::export(&cli::ExportRequest {
             data: to_source(&a.data),
             out: a.out,

@@ -705,3 +705,67 @@ fn eval_runs_the_lstm_on_variable_length_sequences_and_refuses_mixing() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("separately"), "{}", stderr(&o));
 }
+
+#[test]
+fn import_converts_a_barrett_npz_to_recordings_and_refuses_bad_input() {
+    use tactile_core::Gripper;
+    use tactile_hw::barrett::materials::{FoamSample, foams};
+    use tactile_hw::barrett::primitives::{Configuration, Speed, Squeeze};
+    use tactile_hw::barrett::{BarrettSim, BarrettSpec};
+    let dir = tempfile::tempdir().unwrap();
+    let mut sim = BarrettSim::new(BarrettSpec::default(), 2).unwrap();
+    let f = foams().into_iter().find(|f| f.name == "RL4040").unwrap();
+    sim.place(FoamSample::draw(&f, 0.15, 1).unwrap());
+    let rec = sim
+        .execute(
+            &Squeeze {
+                configuration: Configuration::Lateral,
+                speed: Speed::Fast,
+            }
+            .to_action(),
+        )
+        .unwrap();
+    let npz = dir.path().join("squeeze.npz");
+    tactile_eval::io::write_barrett_npz(&npz, &rec, &Default::default(), false).unwrap();
+    let out = dir.path().join("squeeze.jsonl");
+    let (npz_s, out_s) = (
+        npz.to_string_lossy().into_owned(),
+        out.to_string_lossy().into_owned(),
+    );
+    let o = tactile(&["import", "--input", &npz_s, "--out", &out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        stdout.contains(&format!("{} frames", rec.frames.len())),
+        "{stdout}"
+    );
+    let back = tactile_eval::io::read_recordings(&out).unwrap();
+    assert_eq!(back.len(), 1);
+    assert_eq!(back[0].frames, rec.frames);
+    // nothing the user has is overwritten; unknown formats and missing files are exit 2
+    let again = tactile(&["import", "--input", &npz_s, "--out", &out_s]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(
+        stderr(&again).contains("squeeze.jsonl"),
+        "{}",
+        stderr(&again)
+    );
+    let txt = dir.path().join("squeeze.txt");
+    std::fs::write(&txt, "x").unwrap();
+    let bad = tactile(&["import", "--input", &txt.to_string_lossy(), "--out", &out_s]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains(".bag or .npz"), "{}", stderr(&bad));
+    let cut = dir.path().join("cut.npz");
+    let bytes = std::fs::read(&npz).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let o = tactile(&[
+        "import",
+        "--input",
+        &cut.to_string_lossy(),
+        "--out",
+        &dir.path().join("cut.jsonl").to_string_lossy(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cut.npz"), "{}", stderr(&o));
+    assert_eq!(stderr(&o).trim_end().lines().count(), 1);
+}

@@ -23,6 +23,7 @@ fn lstm() -> tactile_learn::lstm::Lstm {
             batch_size: 8,
             epochs: 80,
             seed: 1,
+            standardize: false,
         },
         // a larger step than the default 1e-3: 48 training sequences, a few hundred steps
         optimizer: Optimizer::Adam {
