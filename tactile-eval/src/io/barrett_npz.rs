@@ -403,14 +403,7 @@ pub fn write_barrett_npz(
         path: path.to_path_buf(),
         reason: format!("cannot encode the metadata: {e}"),
     })?;
-    let mut opts = std::fs::OpenOptions::new();
-    opts.write(true);
-    if force {
-        opts.create(true).truncate(true);
-    } else {
-        opts.create_new(true);
-    }
-    let file = opts.open(path).map_err(|e| {
+    let file = super::open_for_writing(path, force).map_err(|e| {
         if e.kind() == std::io::ErrorKind::AlreadyExists {
             BarrettReadError::WouldOverwrite {
                 path: path.to_path_buf(),

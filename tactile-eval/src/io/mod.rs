@@ -333,26 +333,39 @@ pub(crate) enum OutFile {
     Gz(BufWriter<GzEncoder<File>>),
 }
 
+/// Open `path` for writing: a new file, or — only with `force` — an existing one truncated.
+/// The existence check and the creation are one atomic `create_new` open, so nothing the
+/// user has is replaced without `force` (the error kind is then `AlreadyExists`).
+pub(crate) fn open_for_writing(path: &Path, force: bool) -> std::io::Result<File> {
+    let mut opts = std::fs::OpenOptions::new();
+    opts.write(true);
+    if force {
+        opts.create(true).truncate(true);
+    } else {
+        opts.create_new(true);
+    }
+    opts.open(path)
+}
+
+/// [`open_for_writing`] with the crate's errors: [`EvalError::WouldOverwrite`] for an
+/// existing file without `force`, else [`EvalError::Io`].
+pub(crate) fn create_file(path: &Path, force: bool) -> Result<File> {
+    open_for_writing(path, force).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::AlreadyExists {
+            EvalError::WouldOverwrite {
+                path: path.to_path_buf(),
+            }
+        } else {
+            EvalError::io(path, e)
+        }
+    })
+}
+
 impl OutFile {
     /// Create `path` (never replacing an existing file unless `force`); gzip when it ends in
     /// `.gz`.
     pub(crate) fn create(path: &Path, force: bool) -> Result<Self> {
-        let mut opts = std::fs::OpenOptions::new();
-        opts.write(true);
-        if force {
-            opts.create(true).truncate(true);
-        } else {
-            opts.create_new(true);
-        }
-        let file = opts.open(path).map_err(|e| {
-            if e.kind() == std::io::ErrorKind::AlreadyExists {
-                EvalError::WouldOverwrite {
-                    path: path.to_path_buf(),
-                }
-            } else {
-                EvalError::io(path, e)
-            }
-        })?;
+        let file = create_file(path, force)?;
         Ok(if is_gz_path(path) {
             OutFile::Gz(BufWriter::with_capacity(
                 1 << 16,

@@ -80,27 +80,29 @@ pub fn classifier_plots(
     Ok(written)
 }
 
+/// `value` as pretty JSON into `path` ([`write_new`]): the reproductions' `results.json`.
+///
+/// # Errors
+/// [`EvalError::Format`] when it cannot be serialized; as [`write_new`].
+pub(crate) fn write_pretty_json<T: serde::Serialize>(
+    path: &Path,
+    value: &T,
+    force: bool,
+) -> Result<()> {
+    let body = serde_json::to_string_pretty(value).map_err(|e| EvalError::Format {
+        path: path.to_path_buf(),
+        line: 0,
+        reason: format!("cannot serialize the results: {e}"),
+    })?;
+    write_new(path, body.as_bytes(), force)
+}
+
 /// Write `bytes` to `path`: parent directories are created; an existing file is an error
 /// unless `force` (the check and the creation are one atomic `create_new` open).
 pub(crate) fn write_new(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| EvalError::io(dir, e))?;
     }
-    let mut opts = std::fs::OpenOptions::new();
-    opts.write(true);
-    if force {
-        opts.create(true).truncate(true);
-    } else {
-        opts.create_new(true);
-    }
-    let mut f = opts.open(path).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::AlreadyExists {
-            EvalError::WouldOverwrite {
-                path: path.to_path_buf(),
-            }
-        } else {
-            EvalError::io(path, e)
-        }
-    })?;
+    let mut f = crate::io::create_file(path, force)?;
     f.write_all(bytes).map_err(|e| EvalError::io(path, e))
 }

@@ -258,12 +258,7 @@ pub fn run_protocol(opts: &ReproduceOptions, protocol: &Protocol) -> Result<Summ
         hands,
         seconds,
     };
-    let body = serde_json::to_string_pretty(&results).map_err(|e| EvalError::Format {
-        path: json.clone(),
-        line: 0,
-        reason: format!("cannot serialize the results: {e}"),
-    })?;
-    report::write_new(&json, body.as_bytes(), opts.force)?;
+    report::write_pretty_json(&json, &results, opts.force)?;
     files.push(json.clone());
 
     // ---- report.md and the terminal table
