@@ -240,7 +240,8 @@ pub struct Protocol {
     pub epochs_classes: usize,
     /// Epochs of the interval classifiers.
     pub epochs_intervals: usize,
-    /// Epochs of the regressions (the thesis: about 200, §4.4).
+    /// Epochs of the regressions (the thesis: about 200, §4.4; 300 here, chosen on the
+    /// development seed: 150 left the SGD fit at a training MAE of 5.7 hPa there, 300 at 4.1).
     pub epochs_regression: usize,
     /// Adam's learning rate (AMSGrad).
     pub adam_lr: f64,
@@ -267,7 +268,7 @@ impl Protocol {
             batch_size: 32,
             epochs_classes: 150,
             epochs_intervals: 150,
-            epochs_regression: 150,
+            epochs_regression: 300,
             adam_lr: 3e-3,
             sgd_lr: 1e-2,
             only: Vec::new(),
