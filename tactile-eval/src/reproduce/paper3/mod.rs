@@ -1030,11 +1030,9 @@ fn subset(lib: &Library, idx: &[usize], channels: Channels) -> Vec<Array2<f64>> 
     let keep = channels.keep();
     idx.iter()
         .map(|&i| {
-            let s = &lib.measurements[i].sequence;
-            if keep == (0..107) {
-                return s.clone();
-            }
-            s.slice_axis(ndarray::Axis(1), ndarray::Slice::from(keep.clone()))
+            lib.measurements[i]
+                .sequence
+                .slice_axis(ndarray::Axis(1), ndarray::Slice::from(keep.clone()))
                 .to_owned()
         })
         .collect()
