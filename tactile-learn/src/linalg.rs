@@ -4,6 +4,7 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
 use ndarray::linalg::general_mat_mul;
 use ndarray::{ArrayView2, ArrayViewMut2};
+use pulp::Simd;
 
 /// A contiguous (row-major, or the transpose of a row-major) view as a faer matrix.
 fn faer_view<'a>(a: ArrayView2<'a, f64>) -> Option<MatRef<'a, f64>> {
@@ -91,6 +92,12 @@ pub(crate) fn gram_lower(x: ArrayView2<'_, f64>, g: &mut ArrayViewMut2<'_, f64>)
         return;
     }
     general_mat_mul(1.0, &x.t(), &x, 0.0, g);
+}
+
+/// Number of `f64` lanes of `S`'s vectors (8 with AVX-512, 4 with AVX2, 1 in scalar code).
+#[inline(always)]
+pub(crate) fn f64_lanes<S: Simd>() -> usize {
+    core::mem::size_of::<S::f64s>() / core::mem::size_of::<f64>()
 }
 
 /// Clear the upper halves of the vector registers after faer's kernels.

@@ -7,9 +7,12 @@
 //! go through faer (`crate::linalg::gemm`: its AVX-512 or AVX2 kernels, chosen at run
 //! time); everything around them (bias + activation, softmax with a vectorizable `exp`,
 //! loss, output deltas, activation derivative + bias gradient, Adam) runs inside one
-//! [`pulp`] SIMD context per training run, so it is compiled for AVX2 + FMA where the CPU
-//! has them (scalar code elsewhere) and never executes legacy-SSE code between faer's
-//! vector kernels (see `linalg` for why that matters on AVX-512 machines).
+//! [`pulp`] SIMD context per training run, so it is compiled for AVX-512 or AVX2 + FMA
+//! where the CPU has them (scalar code elsewhere) and never executes legacy-SSE code
+//! between faer's vector kernels (see `linalg` for why that matters on AVX-512 machines).
+//! The Adam pass over the weights is written with pulp's vectors (its square root and
+//! division are most of the element-wise time) in the scalar loop's operation order, so
+//! the lane count never changes a weight.
 
 use ndarray::{Array1, Array2, ArrayView2, ArrayViewMut2};
 use pulp::{Simd, WithSimd};
@@ -343,31 +346,79 @@ impl AdamStep {
     /// One Adam update of a block of weights with the L2 term folded in (gradient
     /// `g + reg · θ`), returning `Σ θ²` of the updated block in [`sum_sq`]'s order (the
     /// next batch's L2 loss), so the block is read once per step.
+    ///
+    /// Written with `S`'s vectors: the same IEEE operations in the same order as
+    /// [`AdamStep::update`] element by element (no fused multiply-add), so the weights are
+    /// those of the scalar loop on every machine; the eight partial sums of `Σ θ²` are
+    /// `8 / lanes` vectors.
     #[inline(always)]
-    fn apply_l2(&self, p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], reg: f64) -> f64 {
-        let mut acc = [0.0f64; 8];
+    fn apply_l2<S: Simd>(
+        &self,
+        simd: S,
+        p: &mut [f64],
+        g: &[f64],
+        m: &mut [f64],
+        v: &mut [f64],
+        reg: f64,
+    ) -> f64 {
+        let lanes = crate::linalg::f64_lanes::<S>();
         let full = p.len() / 8 * 8;
-        let (ph, pt) = p.split_at_mut(full);
-        let (gh, gt) = g.split_at(full);
-        let (mh, mt) = m.split_at_mut(full);
-        let (vh, vt) = v.split_at_mut(full);
-        let chunks = ph
-            .chunks_exact_mut(8)
-            .zip(gh.chunks_exact(8))
-            .zip(mh.chunks_exact_mut(8))
-            .zip(vh.chunks_exact_mut(8));
-        for (((p, g), m), v) in chunks {
-            for l in 0..8 {
-                let gl = g[l] + reg * p[l];
-                self.update(&mut p[l], gl, &mut m[l], &mut v[l]);
-                acc[l] += p[l] * p[l];
+        let mut acc = [0.0f64; 8];
+        if lanes > 1 && 8 % lanes == 0 {
+            let (ph, pt) = p.split_at_mut(full);
+            let (gh, gt) = g.split_at(full);
+            let (mh, mt) = m.split_at_mut(full);
+            let (vh, vt) = v.split_at_mut(full);
+            let (pv, _) = S::as_mut_simd_f64s(ph);
+            let (gv, _) = S::as_simd_f64s(gh);
+            let (mv, _) = S::as_mut_simd_f64s(mh);
+            let (vv, _) = S::as_mut_simd_f64s(vh);
+            let splat = |x: f64| simd.splat_f64s(x);
+            let (b1, c1) = (splat(self.beta1), splat(1.0 - self.beta1));
+            let (b2, c2) = (splat(self.beta2), splat(1.0 - self.beta2));
+            let (lr, eps, regv) = (splat(self.lr_t), splat(self.eps), splat(reg));
+            // vector j of every 8 values holds partial sums j·lanes .. (j+1)·lanes
+            let per8 = 8 / lanes;
+            let mut sums = [splat(0.0); 8];
+            let quads = pv.iter_mut().zip(gv).zip(mv.iter_mut()).zip(vv.iter_mut());
+            for (i, (((p, &g), m), v)) in quads.enumerate() {
+                let gl = simd.add_f64s(g, simd.mul_f64s(regv, *p));
+                *m = simd.add_f64s(simd.mul_f64s(b1, *m), simd.mul_f64s(c1, gl));
+                *v = simd.add_f64s(
+                    simd.mul_f64s(b2, *v),
+                    simd.mul_f64s(simd.mul_f64s(c2, gl), gl),
+                );
+                let step = simd.div_f64s(
+                    simd.mul_f64s(lr, *m),
+                    simd.add_f64s(simd.sqrt_f64s(*v), eps),
+                );
+                *p = simd.sub_f64s(*p, step);
+                let j = i % per8;
+                sums[j] = simd.add_f64s(sums[j], simd.mul_f64s(*p, *p));
             }
-        }
-        let rest = pt.iter_mut().zip(gt).zip(mt.iter_mut()).zip(vt.iter_mut());
-        for (l, (((p, &g), m), v)) in rest.enumerate() {
-            let g = g + reg * *p;
-            self.update(p, g, m, v);
-            acc[l] += *p * *p;
+            for (j, s) in sums.iter().take(per8).enumerate() {
+                let mut lane = [0.0f64; 8];
+                simd.partial_store_f64s(&mut lane[..lanes], *s);
+                acc[j * lanes..(j + 1) * lanes].copy_from_slice(&lane[..lanes]);
+            }
+            let rest = pt.iter_mut().zip(gt).zip(mt.iter_mut()).zip(vt.iter_mut());
+            for (l, (((p, &g), m), v)) in rest.enumerate() {
+                let g = g + reg * *p;
+                self.update(p, g, m, v);
+                acc[l] += *p * *p;
+            }
+        } else {
+            for (i, (((p, &g), m), v)) in p
+                .iter_mut()
+                .zip(g)
+                .zip(m.iter_mut())
+                .zip(v.iter_mut())
+                .enumerate()
+            {
+                let g = g + reg * *p;
+                self.update(p, g, m, v);
+                acc[i % 8] += *p * *p;
+            }
         }
         ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
     }
@@ -403,7 +454,7 @@ impl WithSimd for Train<'_> {
     type Output = Run;
 
     #[inline(always)]
-    fn with_simd<S: Simd>(self, _simd: S) -> Run {
+    fn with_simd<S: Simd>(self, simd: S) -> Run {
         let Train { p, x, y, k, seed } = self;
         let (n, d) = (x.rows, x.cols);
         let h = p.hidden;
@@ -481,8 +532,8 @@ impl WithSimd for Train<'_> {
                 };
                 let (th, gr) = (shape.split_mut(&mut theta), shape.split(&grad));
                 let (mo, ve) = (shape.split_mut(&mut m1), shape.split_mut(&mut m2));
-                sq = step.apply_l2(th.w1, gr.w1, mo.w1, ve.w1, reg)
-                    + step.apply_l2(th.w2, gr.w2, mo.w2, ve.w2, reg);
+                sq = step.apply_l2(simd, th.w1, gr.w1, mo.w1, ve.w1, reg)
+                    + step.apply_l2(simd, th.w2, gr.w2, mo.w2, ve.w2, reg);
                 step.apply(th.b1, gr.b1, mo.b1, ve.b1);
                 step.apply(th.b2, gr.b2, mo.b2, ve.b2);
             }
@@ -1187,6 +1238,84 @@ mod tests {
         let min = l.iter().copied().fold(f64::INFINITY, f64::min);
         assert_eq!(four.final_loss(), min);
         assert!(l.iter().any(|&v| v != l[0]), "restarts must differ: {l:?}");
+    }
+
+    /// The vectorised Adam step gives the scalar loop's weights, moments and `Σ θ²` to the
+    /// bit, for every lane count this machine has (AVX-512, AVX2, scalar) and every tail.
+    #[test]
+    fn adam_step_is_the_scalar_loop_for_every_lane_count() {
+        /// weights, first and second moments, Σ θ²
+        type Moments = (Vec<f64>, Vec<f64>, Vec<f64>, f64);
+        struct Apply<'a> {
+            step: &'a AdamStep,
+            p: Vec<f64>,
+            g: &'a [f64],
+            m: Vec<f64>,
+            v: Vec<f64>,
+        }
+        impl WithSimd for Apply<'_> {
+            type Output = Moments;
+            #[inline(always)]
+            fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+                let Apply {
+                    step,
+                    mut p,
+                    g,
+                    mut m,
+                    mut v,
+                } = self;
+                let sq = step.apply_l2(simd, &mut p, g, &mut m, &mut v, 1e-3);
+                (p, m, v, sq)
+            }
+        }
+        let step = AdamStep {
+            beta1: 0.9,
+            beta2: 0.999,
+            lr_t: 1e-3 * (1.0f64 - 0.999f64.powi(3)).sqrt() / (1.0 - 0.9f64.powi(3)),
+            eps: 1e-8,
+        };
+        for len in [0usize, 1, 7, 8, 9, 15, 16, 17, 100, 1003] {
+            let f = |i: usize, a: f64| ((i * 37 + 11) % 101) as f64 * a - 0.3;
+            let p0: Vec<f64> = (0..len).map(|i| f(i, 0.013)).collect();
+            let g: Vec<f64> = (0..len).map(|i| f(i + 5, 0.002)).collect();
+            let m0: Vec<f64> = (0..len).map(|i| f(i + 9, 0.001)).collect();
+            let v0: Vec<f64> = (0..len).map(|i| f(i + 3, 1e-5).abs()).collect();
+            // the scalar loop: update element by element, Σ θ² in eight interleaved sums
+            let (mut p, mut m, mut v) = (p0.clone(), m0.clone(), v0.clone());
+            for i in 0..len {
+                let gi = g[i] + 1e-3 * p[i];
+                step.update(&mut p[i], gi, &mut m[i], &mut v[i]);
+            }
+            let want = (p.clone(), m, v, sum_sq(&p));
+            let run = |simd_kind: &str| -> Option<Moments> {
+                let op = Apply {
+                    step: &step,
+                    p: p0.clone(),
+                    g: &g,
+                    m: m0.clone(),
+                    v: v0.clone(),
+                };
+                match simd_kind {
+                    "best" => Some(pulp::Arch::new().dispatch(op)),
+                    "scalar" => Some(Simd::vectorize(pulp::Scalar::new(), op)),
+                    #[cfg(target_arch = "x86_64")]
+                    "v3" => pulp::x86::V3::try_new().map(|s| Simd::vectorize(s, op)),
+                    _ => None,
+                }
+            };
+            for kind in ["best", "scalar", "v3"] {
+                if let Some(got) = run(kind) {
+                    assert_eq!(got.0, want.0, "{kind}, {len} weights");
+                    assert_eq!(got.1, want.1, "{kind}, {len} first moments");
+                    assert_eq!(got.2, want.2, "{kind}, {len} second moments");
+                    assert_eq!(
+                        got.3.to_bits(),
+                        want.3.to_bits(),
+                        "{kind}, {len} sum of squares"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -264,16 +264,15 @@ fn select_i<S: pulp::Simd>(
             simd.and_m64s(simd.not_m64s(pos), simd.greater_than_f64s(av, zero)),
         );
         // -y·G (y = ±1: an exact sign change)
-        let v = simd.select_f64s_m64s(up, simd.neg_f64s(simd.mul_f64s(yv, gv)), ninf);
+        let v = simd.select_f64s(up, simd.neg_f64s(simd.mul_f64s(yv, gv)), ninf);
         let take = simd.greater_than_or_equal_f64s(v, best);
-        best = simd.select_f64s_m64s(take, v, best);
-        best_idx = simd.select_f64s_m64s(take, idx, best_idx);
+        best = simd.select_f64s(take, v, best);
+        best_idx = simd.select_f64s(take, idx, best_idx);
         idx = simd.add_f64s(idx, step);
     }
     let mut gmax = simd.reduce_max_f64s(best);
     let at_max = simd.equal_f64s(best, simd.splat_f64s(gmax));
-    let lane_best =
-        simd.reduce_max_f64s(simd.select_f64s_m64s(at_max, best_idx, simd.splat_f64s(-1.0)));
+    let lane_best = simd.reduce_max_f64s(simd.select_f64s(at_max, best_idx, simd.splat_f64s(-1.0)));
     let mut found = (gmax > f64::NEG_INFINITY).then_some(lane_best as usize);
     // the tail (indices after every vector's) continues the sequential scan
     let base = y.len() - yt.len();
@@ -334,7 +333,7 @@ fn select_j<S: pulp::Simd>(
             simd.and_m64s(simd.not_m64s(pos), simd.less_than_f64s(av, cv)),
         );
         let w = simd.mul_f64s(yv, gv); // y·G, exact
-        gmax2 = simd.select_f64s_m64s(low, simd.max_f64s(gmax2, w), gmax2);
+        gmax2 = simd.select_f64s(low, simd.max_f64s(gmax2, w), gmax2);
         let gd = simd.add_f64s(gmax_v, w);
         let cand = simd.and_m64s(low, simd.greater_than_f64s(gd, zero));
         let t = simd.mul_f64s(two_yi_v, qv);
@@ -342,19 +341,18 @@ fn select_j<S: pulp::Simd>(
             simd.add_f64s(qdi_v, dv),
             simd.mul_f64s(t, simd.neg_f64s(yv)),
         );
-        let quad = simd.select_f64s_m64s(simd.greater_than_f64s(quad, zero), quad, tau);
+        let quad = simd.select_f64s(simd.greater_than_f64s(quad, zero), quad, tau);
         let obj = simd.div_f64s(simd.neg_f64s(simd.mul_f64s(gd, gd)), quad);
-        let obj = simd.select_f64s_m64s(cand, obj, inf);
+        let obj = simd.select_f64s(cand, obj, inf);
         let take = simd.less_than_or_equal_f64s(obj, best);
-        best = simd.select_f64s_m64s(take, obj, best);
-        best_idx = simd.select_f64s_m64s(take, idx, best_idx);
+        best = simd.select_f64s(take, obj, best);
+        best_idx = simd.select_f64s(take, idx, best_idx);
         idx = simd.add_f64s(idx, step);
     }
     let mut g2 = simd.reduce_max_f64s(gmax2);
     let mut obj_min = simd.reduce_min_f64s(best);
     let at_min = simd.equal_f64s(best, simd.splat_f64s(obj_min));
-    let lane_best =
-        simd.reduce_max_f64s(simd.select_f64s_m64s(at_min, best_idx, simd.splat_f64s(-1.0)));
+    let lane_best = simd.reduce_max_f64s(simd.select_f64s(at_min, best_idx, simd.splat_f64s(-1.0)));
     let mut found = (obj_min < f64::INFINITY).then_some(lane_best as usize);
     let base = l - yt.len();
     let tail = yt.iter().zip(at).zip(gt).zip(dt).zip(qt).enumerate();
