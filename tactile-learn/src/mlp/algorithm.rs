@@ -203,18 +203,36 @@ fn bias_activate(act: Activation, z: &mut [f64], b: &[f64]) {
 }
 
 /// `z ← output(z + b)` for every row of `z` (rows × `b.len()`).
+///
+/// The softmax runs in three passes over the block (bias and row maximum; `exp` of every
+/// value; row sums and division) rather than row by row: rows are as short as the number
+/// of classes (10 in paper 1), too short for vectors, while the middle pass over the whole
+/// contiguous block vectorizes fully. Each value sees the same operations in the same
+/// order as in a row-by-row loop.
 #[inline(always)]
 fn bias_output(out: Output, z: &mut [f64], b: &[f64]) {
-    for row in z.chunks_exact_mut(b.len()) {
-        for (v, &b) in row.iter_mut().zip(b) {
-            *v += b;
+    let k = b.len();
+    match out {
+        Output::Identity | Output::Sigmoid => {
+            for row in z.chunks_exact_mut(k) {
+                for (v, &b) in row.iter_mut().zip(b) {
+                    *v += b;
+                }
+                if let Output::Sigmoid = out {
+                    row.iter_mut().for_each(|v| *v = 1.0 / (1.0 + (-*v).exp()));
+                }
+            }
         }
-        match out {
-            Output::Identity => {}
-            Output::Sigmoid => row.iter_mut().for_each(|v| *v = 1.0 / (1.0 + (-*v).exp())),
-            Output::Softmax => {
+        Output::Softmax => {
+            for row in z.chunks_exact_mut(k) {
+                for (v, &b) in row.iter_mut().zip(b) {
+                    *v += b;
+                }
                 let m = row.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-                row.iter_mut().for_each(|v| *v = exp_nonpositive(*v - m));
+                row.iter_mut().for_each(|v| *v -= m);
+            }
+            z.iter_mut().for_each(|v| *v = exp_nonpositive(*v));
+            for row in z.chunks_exact_mut(k) {
                 let s = row.iter().fold(0.0, |s, &v| s + v);
                 row.iter_mut().for_each(|v| *v /= s);
             }
