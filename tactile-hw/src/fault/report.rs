@@ -1,0 +1,1 @@
+//! The fault table (see the module docs of [`super`]).
