@@ -20,6 +20,8 @@ use crate::HwError;
 pub struct EmulatorFaults {
     /// Send the first half of frame `k`'s bytes, then close the connection.
     pub hang_up_mid_frame: Option<usize>,
+    /// Close the connection instead of sending frame `k` (after `k` whole frames).
+    pub hang_up_after_frames: Option<usize>,
     /// Send these bytes instead of frame `k`.
     pub garble_frame: Option<(usize, Vec<u8>)>,
     /// Send frame `k` with its CRC's high byte inverted.
@@ -329,6 +331,10 @@ impl Session<'_> {
         }
         let k = self.report.frames_sent;
         let faults = &self.emu.faults;
+        if faults.hang_up_after_frames == Some(k) {
+            self.hung_up = true;
+            return false;
+        }
         self.report.frames_sent += 1;
         if let Some((_, bytes)) = faults.garble_frame.as_ref().filter(|(g, _)| *g == k) {
             return stream

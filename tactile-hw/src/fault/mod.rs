@@ -12,9 +12,9 @@
 //! - [`FaultyLineStream`] wraps the byte stream of a line-protocol device emulator
 //!   (strain-gauge gripper, TakkTile scanner): the fault happens on the wire and the real
 //!   protocol client meets it;
-//! - [`FaultPlan::dsacon_frames`] / [`FaultPlan::dsacon_faults`] give the DSACON32
-//!   emulator its faulted frames and its wire faults (a binary protocol: the frame, not a
-//!   line, is the unit).
+//! - [`FaultPlan::for_dsacon`] gives the DSACON32 emulator its faulted frames and its
+//!   wire faults (a binary protocol: the frame, not a line, is the unit; a garbled frame
+//!   arrives with a bad CRC, a truncated one is cut and the line drops with it).
 //!
 //! Every random choice (which taxel, which frames drop) comes from the plan's seed.
 //!
@@ -443,6 +443,66 @@ impl FaultPlan {
     }
 }
 
+impl FaultPlan {
+    /// The DSACON32 emulator's view of the plan: the frames it serves (each a cell array
+    /// per matrix, 12-bit counts) after the value and frame faults (`frames` are the clean
+    /// frames, one reading per entry of `pads` in counts), and its wire faults: a garbled
+    /// frame is sent with a corrupted CRC, a truncated one is cut in half and the line
+    /// drops, a disconnect closes the line before the frame. Link faults count served
+    /// frames.
+    ///
+    /// # Errors
+    /// As [`FaultPlan::check`]; [`Error::Empty`] for no frame.
+    pub fn for_dsacon(
+        &self,
+        pads: &[PadSpec],
+        frames: &[Frame],
+    ) -> tactile_core::Result<(Vec<Vec<Vec<u16>>>, crate::dsacon::emulator::EmulatorFaults)> {
+        if frames.is_empty() {
+            return Err(Error::Empty {
+                what: "frames for the DSACON32 emulator".into(),
+            });
+        }
+        let mut inj = FaultInjector::new(self.clone(), pads)?;
+        let mut out = Vec::new();
+        let mut faults = crate::dsacon::emulator::EmulatorFaults::default();
+        let counts = |f: &Frame| -> Vec<Vec<u16>> {
+            f.pads
+                .iter()
+                .map(|p| {
+                    p.values
+                        .iter()
+                        .map(|v| v.round().clamp(0.0, 4095.0) as u16)
+                        .collect()
+                })
+                .collect()
+        };
+        for f in frames {
+            let k = out.len();
+            match inj.frame(f.clone()) {
+                FrameOutcome::Deliver(fs) => out.extend(fs.iter().map(counts)),
+                FrameOutcome::Garbled(_) => {
+                    faults.corrupt_crc_frame = Some(k);
+                    out.push(counts(f));
+                }
+                FrameOutcome::Truncated(_) => {
+                    faults.hang_up_mid_frame = Some(k);
+                    out.push(counts(f));
+                }
+                FrameOutcome::Disconnected => {
+                    faults.hang_up_after_frames = Some(k);
+                    out.push(counts(f));
+                }
+            }
+        }
+        if out.is_empty() {
+            // every frame dropped: the emulator still needs one to serve
+            out.push(counts(&frames[0]));
+        }
+        Ok((out, faults))
+    }
+}
+
 /// What the injector makes of one frame.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FrameOutcome {
@@ -467,6 +527,7 @@ pub struct FaultInjector {
     rng: ChaCha8Rng,
     first: Vec<Vec<Option<f64>>>,
     delivered: usize,
+    dropped: usize,
     fired: Vec<bool>,
     held: Option<(i64, Vec<PadReading>)>,
     time_offset_s: f64,
@@ -486,6 +547,7 @@ impl FaultInjector {
             pads: pads.to_vec(),
             plan,
             delivered: 0,
+            dropped: 0,
             held: None,
             time_offset_s: 0.0,
         })
@@ -504,6 +566,11 @@ impl FaultInjector {
     /// Frames delivered so far (duplicates count twice).
     pub fn delivered(&self) -> usize {
         self.delivered
+    }
+
+    /// Frames dropped so far ([`Fault::DropFrames`]).
+    pub fn dropped(&self) -> usize {
+        self.dropped
     }
 
     /// Move the clock on by `seconds` (the duration of an action just finished).
@@ -606,6 +673,7 @@ impl FaultInjector {
             match *f {
                 Fault::DropFrames { probability } => {
                     if self.rng.random_bool(probability) {
+                        self.dropped += 1;
                         return FrameOutcome::Deliver(vec![]);
                     }
                 }
