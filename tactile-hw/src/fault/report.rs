@@ -12,6 +12,8 @@
 //!   frames lost, repeated or duplicated).
 
 use std::sync::{Arc, Mutex};
+
+use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
 use tactile_core::{Action, Error, Frame, Gripper, PadSpec, Sensor};
@@ -870,6 +872,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn health_thresholds_are_the_ones_tuned_on_the_development_seeds() {
+        let dev = health_runs(&(0..8).collect::<Vec<_>>()).unwrap();
+        assert_eq!(tune(&dev), crate::health::HealthThresholds::default());
+        let test = health_runs(&[100, 101]).unwrap();
+        for s in score(&test, &crate::health::HealthThresholds::default()) {
+            if s.kind != FaultKind::Stuck {
+                assert!(s.recall().unwrap() >= 0.5, "{s:?}");
+            }
+            assert!(s.precision().unwrap_or(1.0) > 0.1, "{s:?}");
+        }
+    }
+
+    #[test]
     fn every_cell_is_a_typed_error_or_a_degraded_result() {
         let t = fault_table(1).unwrap();
         assert_eq!(t.cells.len(), t.devices.len() * FaultKind::ALL.len());
@@ -896,4 +911,319 @@ mod tests {
             }
         }
     }
+}
+
+/// Precision and recall of one fault kind.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct KindScore {
+    /// The fault kind.
+    pub kind: FaultKind,
+    /// Flags of this kind on a taxel that has it.
+    pub true_positives: usize,
+    /// Flags of this kind on a taxel that does not have it (clean runs included).
+    pub false_positives: usize,
+    /// Faulted taxels of this kind not flagged as such.
+    pub false_negatives: usize,
+}
+
+impl KindScore {
+    /// TP / (TP + FP); `None` without any flag.
+    pub fn precision(&self) -> Option<f64> {
+        let d = self.true_positives + self.false_positives;
+        (d > 0).then(|| self.true_positives as f64 / d as f64)
+    }
+
+    /// TP / (TP + FN); `None` without any faulted taxel.
+    pub fn recall(&self) -> Option<f64> {
+        let d = self.true_positives + self.false_negatives;
+        (d > 0).then(|| self.true_positives as f64 / d as f64)
+    }
+}
+
+/// Statistics of one scored run: the device, the injected truth, every taxel's stats.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HealthRun {
+    /// Device name.
+    pub device: String,
+    /// Seed of the plan and of the device.
+    pub seed: u64,
+    /// Injected (pad, taxel, kind), plus the device's own documented faults (the Barrett
+    /// simulator's reversed palm cell, [`crate::barrett::sensors::PadImperfections`]).
+    pub truth: Vec<(usize, usize, FaultKind)>,
+    /// Every taxel's statistics.
+    pub stats: Vec<crate::health::TaxelStats>,
+}
+
+/// The recordings the health check is scored on: devices whose pads see contact on many
+/// taxels. Each returns its pads and a function from plan to recordings.
+type HealthDevice = (
+    &'static str,
+    Box<
+        dyn Fn(
+            u64,
+            &FaultPlan,
+        ) -> tactile_core::Result<(Vec<PadSpec>, Vec<tactile_core::Recording>)>,
+    >,
+);
+
+fn health_devices() -> Vec<HealthDevice> {
+    use crate::{barrett, household, takktile, weiss_wts, wrt102};
+    vec![
+        (
+            "r12_takktile_sim (coarse raster scan, random object)",
+            Box::new(|seed, plan| {
+                let cfg = takktile::ScanConfig::coarse();
+                let (lo, hi) = cfg.tap_area_mm();
+                let kind = takktile::ObjectKind::ALL[(seed % 4) as usize];
+                let obj = takktile::SimObject::random_placement(kind, lo, hi, seed)?;
+                let mut g = takktile::R12Scanner::new(
+                    takktile::TakkTileSpec::paper_units(),
+                    takktile::TapConfig::default(),
+                    seed,
+                )?;
+                g.place(Some(obj));
+                let mut g = FaultyGripper::new(g, plan.clone())?;
+                let rec = g.execute(&Action {
+                    primitive: "raster_scan".into(),
+                    configuration: cfg.to_configuration(),
+                    speed: 0.0,
+                })?;
+                Ok((g.pads().to_vec(), vec![rec]))
+            }),
+        ),
+        (
+            "omni_wts_sim (60 touches on a paper-5 object)",
+            Box::new(|seed, plan| {
+                let kind = weiss_wts::ObjectKind::ALL[(seed % 13) as usize];
+                let mut g =
+                    weiss_wts::OmniWtsSim::new(Default::default(), Default::default(), seed)?;
+                g.place(Some(weiss_wts::PlacedObject {
+                    object: Arc::new(weiss_wts::SimObject::paper(kind)?),
+                    centre_mm: [0.0, 0.0],
+                    yaw_rad: 0.0,
+                }));
+                let mut g = FaultyGripper::new(g, plan.clone())?;
+                let configuration = (0..60)
+                    .flat_map(|i| {
+                        let (x, y) = ((i % 10) as f64 * 6.8 - 30.0, (i / 10) as f64 * 6.8 - 17.0);
+                        [x, y, 0.0, 0.88]
+                    })
+                    .collect();
+                let rec = g.execute(&Action {
+                    primitive: weiss_wts::carrier::TOUCH_SERIES.into(),
+                    configuration,
+                    speed: 0.0,
+                })?;
+                Ok((g.pads().to_vec(), vec![rec]))
+            }),
+        ),
+        (
+            "wrt102_sim (one grasp of each of the 8 first objects)",
+            Box::new(|seed, plan| {
+                let mut g = FaultyGripper::new(
+                    wrt102::Wrt102Sim::new(Default::default(), seed)?,
+                    plan.clone(),
+                )?;
+                g.inner_mut().start_series(seed);
+                let mut recs = Vec::new();
+                for o in household::gripper_objects().iter().take(8) {
+                    g.inner_mut().present(o)?;
+                    let a = g.inner().grasp_action();
+                    recs.push(g.execute(&a)?);
+                }
+                Ok((g.pads().to_vec(), recs))
+            }),
+        ),
+        (
+            "barrett_sim (two squeezes of a foam)",
+            Box::new(|seed, plan| {
+                let foams = barrett::materials::foams();
+                let foam = &foams[(seed as usize) % foams.len()];
+                let mut g = barrett::BarrettSim::new(Default::default(), seed)?;
+                g.place(barrett::materials::FoamSample::draw(foam, 0.0, seed)?);
+                let mut g = FaultyGripper::new(g, plan.clone())?;
+                let mut recs = Vec::new();
+                for s in barrett::primitives::Squeeze::all().into_iter().take(2) {
+                    recs.push(g.execute(&s.to_action())?);
+                }
+                Ok((g.pads().to_vec(), recs))
+            }),
+        ),
+    ]
+}
+
+/// Run the health statistics on every scoring device for every seed: one clean run and
+/// one run per taxel fault kind ([`FaultPlan::random`] with the seed).
+///
+/// # Errors
+/// A device that fails to run (a bug, not a fault).
+pub fn health_runs(seeds: &[u64]) -> tactile_core::Result<Vec<HealthRun>> {
+    let health = crate::health::SensorHealth::default();
+    let mut out = Vec::new();
+    for (name, run) in health_devices() {
+        // faults the simulator has by design (documented in its module): part of the truth
+        let builtin: Vec<(usize, usize, FaultKind)> = if name.starts_with("barrett") {
+            crate::barrett::BarrettSimConfig::default()
+                .pads
+                .reversed_cell
+                .and_then(|(pad, cell)| {
+                    crate::barrett::spec::PadKind::ALL
+                        .iter()
+                        .position(|k| *k == pad)
+                        .map(|p| (p, cell, FaultKind::Reversed))
+                })
+                .into_iter()
+                .collect()
+        } else {
+            vec![]
+        };
+        for &seed in seeds {
+            let (pads, clean) = run(seed, &FaultPlan::default())?;
+            let duration: f64 = clean
+                .iter()
+                .map(|r| r.frames.last().map_or(0.0, |f| f.time_s))
+                .sum();
+            let frames = clean.iter().map(|r| r.frames.len()).sum();
+            out.push(HealthRun {
+                device: name.to_string(),
+                seed,
+                truth: builtin.clone(),
+                stats: health.stats(&pads, &clean)?,
+            });
+            let ctx = FaultContext {
+                pads: &pads,
+                duration_s: duration,
+                frames,
+            };
+            for kind in FaultKind::ALL.into_iter().filter(|k| k.is_taxel_fault()) {
+                let plan = FaultPlan::random(kind, &ctx, seed)?;
+                let (_, recs) = run(seed, &plan)?;
+                out.push(HealthRun {
+                    device: name.to_string(),
+                    seed,
+                    truth: plan
+                        .truth(&pads)
+                        .into_iter()
+                        .chain(builtin.iter().copied())
+                        .collect(),
+                    stats: health.stats(&pads, &recs)?,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Precision and recall per taxel fault kind of `thresholds` over `runs`.
+pub fn score(runs: &[HealthRun], thresholds: &crate::health::HealthThresholds) -> Vec<KindScore> {
+    let mut scores: Vec<KindScore> = FaultKind::ALL
+        .into_iter()
+        .filter(|k| k.is_taxel_fault())
+        .map(|kind| KindScore {
+            kind,
+            true_positives: 0,
+            false_positives: 0,
+            false_negatives: 0,
+        })
+        .collect();
+    for run in runs {
+        for s in &run.stats {
+            let truth = run
+                .truth
+                .iter()
+                .find(|(p, t, _)| *p == s.pad && *t == s.taxel)
+                .map(|t| t.2);
+            let flag = thresholds.classify(s);
+            for sc in &mut scores {
+                match (flag == Some(sc.kind), truth == Some(sc.kind)) {
+                    (true, true) => sc.true_positives += 1,
+                    (true, false) => sc.false_positives += 1,
+                    (false, true) => sc.false_negatives += 1,
+                    (false, false) => {}
+                }
+            }
+        }
+    }
+    scores
+}
+
+/// Choose thresholds on `runs` (development seeds): a grid over the four thresholds,
+/// keeping the one with the best mean F1 over the four kinds (ties: the first in grid
+/// order).
+pub fn tune(runs: &[HealthRun]) -> crate::health::HealthThresholds {
+    let mut best = (
+        f64::NEG_INFINITY,
+        crate::health::HealthThresholds::default(),
+    );
+    for (activity_min, surrounded_min) in [0.5, 1.0, 2.0, 4.0, 8.0]
+        .into_iter()
+        .flat_map(|a| [0, 1, 3, 10, 30].map(|s| (a, s)))
+    {
+        for constant_max in [0.0, 0.1, 0.3] {
+            for reversed_corr in [0.1, 0.3, 0.5, 0.7, 0.9] {
+                for drift_min in [0.01, 0.02, 0.03, 0.05, 0.08] {
+                    let t = crate::health::HealthThresholds {
+                        activity_min,
+                        surrounded_min,
+                        constant_max,
+                        reversed_corr,
+                        drift_min,
+                    };
+                    let f1: f64 = score(runs, &t)
+                        .iter()
+                        .map(|s| {
+                            let p = s.precision().unwrap_or(0.0);
+                            let r = s.recall().unwrap_or(0.0);
+                            if p + r > 0.0 {
+                                2.0 * p * r / (p + r)
+                            } else {
+                                0.0
+                            }
+                        })
+                        .sum();
+                    if f1 > best.0 {
+                        best = (f1, t);
+                    }
+                }
+            }
+        }
+    }
+    best.1
+}
+
+/// The health check's scores as Markdown: per kind, per device and overall.
+pub fn health_markdown(
+    runs: &[HealthRun],
+    thresholds: &crate::health::HealthThresholds,
+    seeds: &str,
+) -> String {
+    let mut s = format!(
+        "SensorHealth on {seeds}; thresholds {thresholds:?}. Per device and kind: precision / recall (TP, FP, FN); FP counts flags of that kind on any other taxel, clean runs included.\n\n| device | dead | stuck | reversed | drift |\n|---|---|---|---|---|\n"
+    );
+    let mut devices: Vec<&str> = runs.iter().map(|r| r.device.as_str()).collect();
+    devices.dedup();
+    let fmt = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.2}"));
+    let mut rows: Vec<(String, Vec<KindScore>)> = devices
+        .iter()
+        .map(|d| {
+            let sub: Vec<HealthRun> = runs.iter().filter(|r| r.device == *d).cloned().collect();
+            (d.to_string(), score(&sub, thresholds))
+        })
+        .collect();
+    rows.push(("**all**".into(), score(runs, thresholds)));
+    for (d, sc) in rows {
+        s.push_str(&format!("| {d} |"));
+        for k in sc {
+            s.push_str(&format!(
+                " {} / {} ({}, {}, {}) |",
+                fmt(k.precision()),
+                fmt(k.recall()),
+                k.true_positives,
+                k.false_positives,
+                k.false_negatives
+            ));
+        }
+        s.push('\n');
+    }
+    s
 }
