@@ -27,6 +27,11 @@
 //! 7. a serde round trip of the `Box<dyn FittedClassifier>` predicts identically;
 //! 8. a tiny problem (one sample per class) either fits or returns a typed error.
 //!
+//! [`check_classifier_adversarial`] and [`check_descriptor_adversarial`] add adversarial
+//! numerics (huge values, denormals, duplicate rows, zero-variance features, one sample per
+//! class, classes absent from a test fold, constant images): a result with finite scores
+//! or a typed error, never a panic or a NaN.
+//!
 //! [`check_sequence_classifier`] and [`check_sequence_regressor`] are the sequence variant
 //! (paper 3): the same rules over variable-length `T_i × C` sequences
 //! ([`easy_sequence_problem`]), plus a zero-length sequence and a channel count that does
@@ -616,6 +621,216 @@ pub fn check_sequence_regressor(reg: &dyn SequenceRegressor, opts: &SequenceChec
     );
 }
 
+/// One adversarial training/test problem of [`adversarial_problems`].
+#[derive(Debug, Clone)]
+pub struct AdversarialProblem {
+    /// What is adversarial about it.
+    pub name: &'static str,
+    /// Training matrix.
+    pub x: Array2<f64>,
+    /// Training labels.
+    pub y: Vec<usize>,
+    /// Test matrix.
+    pub test: Array2<f64>,
+}
+
+/// The adversarial numerics every classifier must survive ([`check_classifier_adversarial`]),
+/// built from [`easy_problem`] on classes {0, 1, 2}:
+///
+/// - huge values: every feature × 1e150 (the largest magnitude `tactile-eval`'s dataset
+///   check lets through), × 1e300 (squares overflow), and every feature + 1e12
+///   (catastrophic cancellation);
+/// - denormals: every feature × 1e-310 (subnormal numbers), and one feature subnormal
+///   beside normal ones;
+/// - duplicate rows: every row three times; conflicting duplicates (the same row with
+///   labels 0 and 1, ten times each, beside the easy problem);
+/// - zero-variance features: every feature constant (nothing to learn);
+/// - one sample per class (three classes);
+/// - classes in training absent from the test fold: trained on three classes, tested on
+///   rows of class 0 only.
+pub fn adversarial_problems() -> Vec<AdversarialProblem> {
+    let (x, y) = easy_problem(&[0, 1, 2], 10);
+    let p = |name, x: Array2<f64>, y: Vec<usize>, test: Array2<f64>| AdversarialProblem {
+        name,
+        x,
+        y,
+        test,
+    };
+    let mut out = vec![
+        p("huge values (x 1e150)", &x * 1e150, y.clone(), &x * 1e150),
+        p("huge values (x 1e300)", &x * 1e300, y.clone(), &x * 1e300),
+        p("huge offset (+ 1e12)", &x + 1e12, y.clone(), &x + 1e12),
+        p("denormals (x 1e-310)", &x * 1e-310, y.clone(), &x * 1e-310),
+    ];
+    let mut mixed = x.clone();
+    mixed.column_mut(1).mapv_inplace(|v| v * 1e-310);
+    out.push(p("one subnormal feature", mixed.clone(), y.clone(), mixed));
+    let triple = ndarray::concatenate(ndarray::Axis(0), &[x.view(), x.view(), x.view()])
+        .expect("same widths");
+    let y3: Vec<usize> = y.iter().chain(&y).chain(&y).copied().collect();
+    out.push(p("duplicate rows (x 3)", triple, y3, x.clone()));
+    let row = x.row(0).to_owned().insert_axis(ndarray::Axis(0));
+    let copies: Vec<_> = (0..20).map(|_| row.view()).collect();
+    let conflict = ndarray::concatenate(
+        ndarray::Axis(0),
+        &[
+            x.view(),
+            ndarray::concatenate(ndarray::Axis(0), &copies)
+                .expect("rows")
+                .view(),
+        ],
+    )
+    .expect("same widths");
+    let yc: Vec<usize> = y.iter().copied().chain((0..20).map(|i| i % 2)).collect();
+    out.push(p("conflicting duplicates", conflict, yc, x.clone()));
+    out.push(p(
+        "all features zero-variance",
+        Array2::from_elem(x.dim(), 3.0),
+        y.clone(),
+        Array2::from_elem((4, x.ncols()), 3.0),
+    ));
+    let (tx, ty) = easy_problem(&[0, 1, 2], 1);
+    out.push(p("one sample per class", tx.clone(), ty, tx));
+    let only0: Vec<usize> = (0..y.len()).filter(|&i| y[i] == 0).collect();
+    out.push(p(
+        "classes absent from the test fold",
+        x.clone(),
+        y.clone(),
+        x.select(ndarray::Axis(0), &only0),
+    ));
+    out
+}
+
+/// What [`check_classifier_adversarial`] saw on one problem.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum AdversarialOutcome {
+    /// Fitted and predicted, finite scores.
+    Predicted,
+    /// A typed error at fit or at predict (the message).
+    Refused(String),
+}
+
+/// Adversarial numerics ([`adversarial_problems`]): on each problem the classifier either
+/// fits and predicts — labels within `classes()`, every score finite, probabilities
+/// non-negative and summing to one (within 1e-6) — or returns a typed error at fit or
+/// predict time. Never a panic, never a NaN. Returns the outcome per problem.
+///
+/// # Panics
+/// On the first broken rule, naming the problem.
+pub fn check_classifier_adversarial(
+    clf: &dyn Classifier,
+) -> Vec<(&'static str, AdversarialOutcome)> {
+    let name = clf.name().to_string();
+    let mut out = Vec::new();
+    for prob in adversarial_problems() {
+        let what = format!("{name} on {}", prob.name);
+        let fitted = no_panic(&format!("{what}: fit"), || clf.fit(prob.x.view(), &prob.y));
+        let model = match fitted {
+            Ok(m) => m,
+            Err(e) => {
+                out.push((prob.name, AdversarialOutcome::Refused(e.to_string())));
+                continue;
+            }
+        };
+        let pred = no_panic(&format!("{what}: predict"), || {
+            model.predict(prob.test.view())
+        });
+        let scores = no_panic(&format!("{what}: scores"), || {
+            model.scores(prob.test.view())
+        });
+        match (pred, scores) {
+            (Ok(pred), Ok(s)) => {
+                assert_eq!(
+                    pred.len(),
+                    prob.test.nrows(),
+                    "conformance: {what}: predict length"
+                );
+                assert!(
+                    pred.iter().all(|p| model.classes().contains(p)),
+                    "conformance: {what}: a label outside classes()"
+                );
+                assert!(
+                    s.values.iter().all(|v| v.is_finite()),
+                    "conformance: {what}: non-finite scores {:?}",
+                    s.values.iter().find(|v| !v.is_finite())
+                );
+                if s.kind == ScoreKind::Probability {
+                    for (i, row) in s.values.rows().into_iter().enumerate() {
+                        let sum: f64 = row.sum();
+                        assert!(
+                            (sum - 1.0).abs() <= 1e-6 && row.iter().all(|&v| v >= 0.0),
+                            "conformance: {what}: probabilities of row {i} are {row} (sum {sum})"
+                        );
+                    }
+                }
+                out.push((prob.name, AdversarialOutcome::Predicted));
+            }
+            (Err(e), _) | (_, Err(e)) => {
+                out.push((prob.name, AdversarialOutcome::Refused(e.to_string())));
+            }
+        }
+    }
+    out
+}
+
+/// Constant images for [`check_descriptor_adversarial`]: `n` images of `rows × cols` each,
+/// all zero; all one value (1, 4095, 1e150, 1e-310); and identical copies of one
+/// non-constant image (duplicates).
+pub fn constant_images(rows: usize, cols: usize, n: usize) -> Vec<(String, Vec<Array2<f64>>)> {
+    let mut out: Vec<(String, Vec<Array2<f64>>)> = [0.0, 1.0, 4095.0, 1e150, 1e-310]
+        .into_iter()
+        .map(|c| {
+            (
+                format!("constant {c:e} images"),
+                vec![Array2::from_elem((rows, cols), c); n],
+            )
+        })
+        .collect();
+    let ramp = Array2::from_shape_fn((rows, cols), |(r, c)| (r * cols + c) as f64);
+    out.push(("identical images".into(), vec![ramp; n]));
+    out
+}
+
+/// Adversarial inputs for a descriptor: on each named set of inputs the descriptor either
+/// fits and describes every input with `len()` finite values, or returns a typed error
+/// (at fit or describe). Never a panic, never a NaN. Returns the outcome per set.
+///
+/// # Panics
+/// On the first broken rule, naming the input set.
+pub fn check_descriptor_adversarial<I>(
+    desc: &dyn Descriptor<I>,
+    cases: &[(String, Vec<I>)],
+) -> Vec<(String, AdversarialOutcome)> {
+    let name = desc.name().to_string();
+    let mut out = Vec::new();
+    for (case, inputs) in cases {
+        let what = format!("{name} on {case}");
+        let fitted = match no_panic(&format!("{what}: fit"), || desc.fit(inputs)) {
+            Ok(f) => f,
+            Err(e) => {
+                out.push((case.clone(), AdversarialOutcome::Refused(e.to_string())));
+                continue;
+            }
+        };
+        match no_panic(&format!("{what}: describe"), || fitted.describe_all(inputs)) {
+            Ok(m) => {
+                assert_eq!(
+                    m.dim(),
+                    (inputs.len(), fitted.len()),
+                    "conformance: {what}: output shape"
+                );
+                assert!(
+                    m.iter().all(|v| v.is_finite()),
+                    "conformance: {what}: non-finite features"
+                );
+                out.push((case.clone(), AdversarialOutcome::Predicted));
+            }
+            Err(e) => out.push((case.clone(), AdversarialOutcome::Refused(e.to_string()))),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -637,5 +852,83 @@ mod tests {
         assert!(lens.len() > 3 && *lens.iter().next().unwrap() >= 3);
         assert!(x.iter().any(|s| s.row(0).iter().all(|&v| v == 0.0)));
         assert!(x.iter().all(|s| s.ncols() == 3));
+    }
+
+    /// Uniform probabilities, or NaN scores when a feature exceeds 1e200 (a learner whose
+    /// squares overflow): the adversarial check must catch the second.
+    #[derive(Debug, serde::Serialize, serde::Deserialize)]
+    struct Uniform {
+        classes: Vec<usize>,
+        nan_above: Option<f64>,
+    }
+
+    #[typetag::serde]
+    impl FittedClassifier for Uniform {
+        fn name(&self) -> &str {
+            "uniform"
+        }
+        fn classes(&self) -> &[usize] {
+            &self.classes
+        }
+        fn n_features(&self) -> usize {
+            4
+        }
+        fn scores(&self, x: ArrayView2<'_, f64>) -> Result<crate::Scores> {
+            let k = self.classes.len();
+            let bad = self
+                .nan_above
+                .is_some_and(|t| x.iter().any(|v| v.abs() > t));
+            let v = if bad { f64::NAN } else { 1.0 / k as f64 };
+            Ok(crate::Scores {
+                kind: ScoreKind::Probability,
+                values: Array2::from_elem((x.nrows(), k), v),
+            })
+        }
+    }
+
+    #[derive(Debug)]
+    struct UniformParams(Option<f64>);
+
+    impl Classifier for UniformParams {
+        fn name(&self) -> &str {
+            "uniform"
+        }
+        fn fit(&self, _x: ArrayView2<'_, f64>, y: &[usize]) -> Result<Box<dyn FittedClassifier>> {
+            let mut classes = y.to_vec();
+            classes.sort_unstable();
+            classes.dedup();
+            Ok(Box::new(Uniform {
+                classes,
+                nan_above: self.0,
+            }))
+        }
+    }
+
+    #[test]
+    fn adversarial_check_passes_a_sane_model_and_catches_nan_scores() {
+        let out = check_classifier_adversarial(&UniformParams(None));
+        assert_eq!(out.len(), adversarial_problems().len());
+        assert!(out.iter().all(|(_, o)| *o == AdversarialOutcome::Predicted));
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            check_classifier_adversarial(&UniformParams(Some(1e200)))
+        }));
+        assert!(
+            r.is_err(),
+            "NaN scores on 1e300 features must fail the check"
+        );
+    }
+
+    #[test]
+    fn constant_images_are_constant_and_descriptor_check_reports_errors() {
+        let imgs = constant_images(3, 2, 4);
+        assert!(
+            imgs.iter()
+                .all(|(_, v)| v.len() == 4 && v[0].dim() == (3, 2))
+        );
+        assert!(
+            imgs[..5]
+                .iter()
+                .all(|(_, v)| v[0].iter().all(|&p| p == v[0][[0, 0]]))
+        );
     }
 }

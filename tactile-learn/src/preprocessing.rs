@@ -97,13 +97,22 @@ impl StandardScaler {
         let mut mean = Array1::zeros(x.ncols());
         let mut scale = Array1::ones(x.ncols());
         for (j, col) in x.axis_iter(Axis(1)).enumerate() {
+            // features near f64::MAX: squares would overflow, so the column is divided by
+            // a power of two first (exact, so results elsewhere are unchanged) and the
+            // mean and deviation multiplied back
+            let amax = col.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let p = if amax > 1e150 {
+                2f64.powi(amax.log2().floor() as i32)
+            } else {
+                1.0
+            };
             // two-pass mean and variance (as scikit-learn's float64 accumulators)
-            let m = col.sum() / n;
-            let var = col.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n;
-            mean[j] = m;
+            let m = col.iter().map(|v| v / p).sum::<f64>() / n;
+            let var = col.iter().map(|v| (v / p - m) * (v / p - m)).sum::<f64>() / n;
+            mean[j] = m * p;
             let upper_bound = n * eps * var + (n * m * eps).powi(2);
             if var > upper_bound {
-                let s = var.sqrt();
+                let s = var.sqrt() * p;
                 // scikit-learn's second guard in `_handle_zeros_in_scale`
                 scale[j] = if s < 10.0 * eps { 1.0 } else { s };
             }
@@ -437,6 +446,23 @@ mod tests {
         assert_abs_diff_eq!(z[[0, 2]], 0.5, epsilon = 1e-15);
         let back = s.inverse_transform(z.view()).unwrap();
         assert_abs_diff_eq!(back[[0, 1]], 12.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn huge_features_standardize_as_their_scaled_copy() {
+        // (x * 1e300): the squares overflow unless the column is rescaled first
+        let x = array![[1.0, -2.0], [3.0, 5.0], [-4.0, 0.5]];
+        let big = &x * 1e300;
+        let s = StandardScaler::fit(x.view()).unwrap();
+        let b = StandardScaler::fit(big.view()).unwrap();
+        let (z, zb) = (
+            s.transform(x.view()).unwrap(),
+            b.transform(big.view()).unwrap(),
+        );
+        for (a, c) in z.iter().zip(&zb) {
+            assert_abs_diff_eq!(a, c, epsilon = 1e-12);
+        }
+        assert!(b.scale().iter().all(|v| v.is_finite() && *v > 1e299));
     }
 
     #[test]

@@ -3,7 +3,8 @@
 use ndarray::{Array2, ArrayView2, Axis};
 use serde::{Deserialize, Serialize};
 use tactile_core::{
-    Classifier, FittedClassifier, Result, ScoreKind, Scores, check_fit_input, check_predict_input,
+    Classifier, Error, FittedClassifier, Result, ScoreKind, Scores, check_fit_input,
+    check_predict_input,
 };
 
 use super::hyperparams::Svm;
@@ -92,6 +93,25 @@ impl Svm {
                         solve(&mut q as &mut dyn QMatrix, &ys, p.c, p.tol, max_iter)
                     }
                 };
+                // an overflowing kernel (features near f64::MAX) leaves NaN or infinite
+                // multipliers; refuse them instead of indexing with them
+                if let Some((i, &v)) = sol
+                    .alpha
+                    .iter()
+                    .chain(std::iter::once(&sol.rho))
+                    .enumerate()
+                    .find(|(_, v)| !v.is_finite())
+                {
+                    return Err(Error::NonFinite {
+                        what: format!(
+                            "the SVM dual solution of classes {} vs {} (the kernel overflowed; scale the features)",
+                            classes[a], classes[b]
+                        ),
+                        row: idx.get(i).copied().unwrap_or(i),
+                        col: 0,
+                        value: v,
+                    });
+                }
                 let coef: Vec<f64> = sol.alpha.iter().zip(&ys).map(|(a, y)| a * y).collect();
                 for (&g, &al) in idx.iter().zip(&sol.alpha) {
                     if al > 0.0 {
