@@ -671,11 +671,9 @@ impl FaultInjector {
         let mut duplicate = false;
         for f in &self.plan.faults {
             match *f {
-                Fault::DropFrames { probability } => {
-                    if self.rng.random_bool(probability) {
-                        self.dropped += 1;
-                        return FrameOutcome::Deliver(vec![]);
-                    }
+                Fault::DropFrames { probability } if self.rng.random_bool(probability) => {
+                    self.dropped += 1;
+                    return FrameOutcome::Deliver(vec![]);
                 }
                 Fault::DuplicateFrames { probability } => {
                     duplicate |= self.rng.random_bool(probability);

@@ -81,6 +81,9 @@ struct Run {
     recovered: Option<bool>,
 }
 
+type RunFn = Box<dyn Fn(&FaultPlan) -> tactile_core::Result<Run>>;
+type WireOnce = fn(Arc<Mutex<FaultInjector>>, u64, &Action) -> tactile_core::Result<Vec<Frame>>;
+
 struct Case {
     name: &'static str,
     what: &'static str,
@@ -89,7 +92,7 @@ struct Case {
     /// Duration of the plan's clock over the clean run, when it is not the clean frames'
     /// last time stamp (the DSACON plan runs on the served recording's times).
     duration_s: Option<f64>,
-    run: Box<dyn Fn(&FaultPlan) -> tactile_core::Result<Run>>,
+    run: RunFn,
 }
 
 fn gripper_run<G: Gripper>(
@@ -246,7 +249,7 @@ fn takktile_serial_once(
 
 fn wire_run(
     pad: PadSpec,
-    once: fn(Arc<Mutex<FaultInjector>>, u64, &Action) -> tactile_core::Result<Vec<Frame>>,
+    once: WireOnce,
     seed: u64,
     action: Action,
 ) -> impl Fn(&FaultPlan) -> tactile_core::Result<Run> {
@@ -388,10 +391,7 @@ fn cases(seed: u64) -> tactile_core::Result<Vec<Case>> {
     let tip_pad = takktile::TakkTileFingertip::new(takktile::TakkTileSpec::paper_units(), seed)?
         .pad()
         .clone();
-    let mk = |name,
-              what,
-              g: &dyn Fn() -> Vec<PadSpec>,
-              run: Box<dyn Fn(&FaultPlan) -> tactile_core::Result<Run>>| Case {
+    let mk = |name, what, g: &dyn Fn() -> Vec<PadSpec>, run: RunFn| Case {
         name,
         what,
         plan_pads: g(),
@@ -537,7 +537,7 @@ fn cases(seed: u64) -> tactile_core::Result<Vec<Case>> {
                 });
                 Ok(Run {
                     result,
-                    lost: lost.max(0),
+                    lost,
                     recovered,
                 })
             }),
