@@ -143,3 +143,19 @@ impl<G: Gripper> Gripper for FaultyGripper<G> {
         }
     }
 }
+
+/// A faulty hand is still a hand: paper 2's grasp protocol
+/// ([`crate::household::simulate_grasps`]) runs on it unchanged.
+impl<G: crate::household::HandSim> crate::household::HandSim for FaultyGripper<G> {
+    fn present(&mut self, object: &crate::household::HouseholdObject) -> Result<()> {
+        self.inner.present(object)
+    }
+
+    fn start_series(&mut self, series_seed: u64) {
+        self.inner.start_series(series_seed);
+    }
+
+    fn grasp_action(&self) -> Action {
+        self.inner.grasp_action()
+    }
+}

@@ -306,3 +306,31 @@ fn serial_wire_faults_are_typed_and_keep_the_frames() {
     let e = serial_palpate(inj).unwrap_err();
     assert!(e.to_string().contains("no contact"), "{e}");
 }
+
+#[test]
+fn a_faulty_hand_runs_the_grasp_protocol_with_its_dead_taxel() {
+    use crate::household::{gripper_objects, simulate_grasps};
+    let objects = &gripper_objects()[..2];
+    let clean = simulate_grasps(
+        &mut crate::wrt102::Wrt102Sim::new(Default::default(), SEED).unwrap(),
+        objects,
+        2,
+        2,
+        SEED,
+    )
+    .unwrap();
+    let hand = crate::wrt102::Wrt102Sim::new(Default::default(), SEED).unwrap();
+    let mut faulty = FaultyGripper::new(
+        hand,
+        FaultPlan::single(Fault::DeadTaxel { pad: 1, taxel: 40 }, 0),
+    )
+    .unwrap();
+    let got = simulate_grasps(&mut faulty, objects, 2, 2, SEED).unwrap();
+    assert_eq!(got.recordings.len(), clean.recordings.len());
+    for (a, b) in got.recordings.iter().zip(&clean.recordings) {
+        for (fa, fb) in a.frames.iter().zip(&b.frames) {
+            assert_eq!(fa.pads[1].values[40], 0.0);
+            assert_eq!(fa.pads[0].values, fb.pads[0].values, "other pad untouched");
+        }
+    }
+}
