@@ -30,7 +30,7 @@ pub use pressure::{PressureDescriptor, PressureMode, PressureParams};
 pub use shape::{ShapeClass, ShapeEstimate, ShapeEstimator, ShapeParams, estimate_shape};
 pub use simplify::{douglas_peucker, douglas_peucker_closed, outline_length, paper_epsilon};
 pub use tactile_sift::{TactileSift, TactileSiftExtractor, TactileSiftParams, tactile_sift};
-pub use threshold::{BaselineParams, ThresholdRule};
+pub use threshold::{BaselineParams, TaxelMap, ThresholdRule, per_taxel_map};
 
 use tactile_core::Registry;
 

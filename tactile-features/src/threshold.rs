@@ -1,10 +1,16 @@
 //! Paper 4's pixel labelling rule (Table 1): a pixel of a raster scan is *object* (1) when
 //! every taxel reads strictly more than its own threshold ("λ1 > 98 & λ2 > 40 & …"),
 //! otherwise *air* (0).
+//!
+//! Beyond the paper, [`per_taxel_map`] keeps every taxel's own reading at its own place:
+//! one tap of the 2 × 3 fingertip samples six positions (the taxel offsets), so a scan
+//! holds six interleaved images and their union is a finer image than the tap grid.
 
-use ndarray::{Array2, ArrayView2};
+use ndarray::{Array2, Array3, ArrayView2};
 use serde::{Deserialize, Serialize};
 use tactile_core::{Error, RasterScan};
+
+use crate::FeatureError;
 
 use crate::Result;
 
@@ -210,6 +216,129 @@ impl ThresholdRule {
     }
 }
 
+/// The per-taxel map of a scan ([`per_taxel_map`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaxelMap {
+    /// Object cells of the fine grid.
+    pub mask: Array2<bool>,
+    /// The fine grid as a one-channel scan: each cell's mean contrast (reading − that
+    /// taxel's threshold) over the samples that fell into it, 0 for a cell no taxel
+    /// sampled.
+    pub scan: RasterScan,
+    /// How many samples fell into each cell.
+    pub samples: Array2<u16>,
+}
+
+/// Place every taxel's reading at its own position, tap point + `offsets_mm[t]`, and label
+/// it by its own threshold.
+///
+/// The fine grid's coordinates are the distinct values of `x_tap + offset_x` and
+/// `y_tap + offset_y` (to 1 µm). A cell's value is the mean of `reading − threshold` over
+/// the samples that fell into it; it is object when that mean is `> 0` (for a single
+/// sample: the taxel reads above its threshold, the paper's per-taxel test). On the paper's
+/// coarse 3 × 5 mm scan with the TakkTile's 4.5 × 7 mm taxel pitch the grid is 1.5 mm in x
+/// and alternately 2 / 3 mm in y (73 × 40 cells instead of 34 × 20), every cell sampled at
+/// least once.
+///
+/// Why it helps: the every-taxel rule calls a tap object only when the *whole* 2 × 3 taxel
+/// block is over the object, i.e. it erodes the outline by the block's half-size (4.5 mm
+/// in x, 3.5 mm in y on the TakkTile) plus the rubber's spread; a single taxel is object
+/// when its own neighbourhood is, so the per-taxel boundary sits on the true outline up to
+/// the spread alone.
+///
+/// ```
+/// use tactile_core::{RasterScan, Unit, ndarray::Array3};
+/// use tactile_features::{ThresholdRule, per_taxel_map};
+/// // 3 x 2 taps, 2 taxels at x offsets -1 and +1; taxel 1 of tap (0, 2) is hot
+/// let mut t = Array3::zeros((2, 3, 2));
+/// t[[0, 2, 1]] = 5.0;
+/// let scan = RasterScan::new(vec![0.0, 4.0, 8.0], vec![0.0, 4.0], t, Unit::Raw).unwrap();
+/// let rule = ThresholdRule::new(vec![1.0, 1.0]).unwrap();
+/// let m = per_taxel_map(&scan, &[[-1.0, 0.0], [1.0, 0.0]], &rule).unwrap();
+/// assert_eq!(m.scan.x_mm, vec![-1.0, 1.0, 3.0, 5.0, 7.0, 9.0]);
+/// assert_eq!(m.mask.iter().filter(|&&b| b).count(), 1);
+/// assert!(m.mask[[0, 5]]);
+/// ```
+///
+/// # Errors
+/// [`Error::ShapeMismatch`] when the offsets or the rule do not have one entry per taxel;
+/// [`Error::NonFinite`] for a non-finite offset; the scan's own validation errors.
+///
+/// Complexity: O(rows × cols × taxels) plus sorting the coordinates.
+pub fn per_taxel_map(
+    scan: &RasterScan,
+    offsets_mm: &[[f64; 2]],
+    rule: &ThresholdRule,
+) -> Result<TaxelMap> {
+    scan.validate()?;
+    let nt = scan.n_taxels();
+    if offsets_mm.len() != nt {
+        return Err(
+            Error::shape("taxel offsets vs taxels of the scan", nt, offsets_mm.len()).into(),
+        );
+    }
+    if rule.thresholds.len() != nt {
+        return Err(Error::shape(
+            "thresholds vs taxels of the scan",
+            nt,
+            rule.thresholds.len(),
+        )
+        .into());
+    }
+    if let Some((t, o)) = offsets_mm
+        .iter()
+        .enumerate()
+        .find(|(_, o)| !(o[0].is_finite() && o[1].is_finite()))
+    {
+        return Err(FeatureError::Core(Error::NonFinite {
+            what: "taxel offset".into(),
+            row: t,
+            col: usize::from(!o[0].is_finite()),
+            value: if o[0].is_finite() { o[1] } else { o[0] },
+        }));
+    }
+    let key = |v: f64| (v * 1e3).round() as i64;
+    let axis = |coords: &[f64], k: usize| -> Vec<i64> {
+        let mut v: Vec<i64> = coords
+            .iter()
+            .flat_map(|&c| offsets_mm.iter().map(move |o| key(c + o[k])))
+            .collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let (gx, gy) = (axis(&scan.x_mm, 0), axis(&scan.y_mm, 1));
+    let mut sum = Array2::<f64>::zeros((gy.len(), gx.len()));
+    let mut count = Array2::<u16>::zeros((gy.len(), gx.len()));
+    for (r, &y) in scan.y_mm.iter().enumerate() {
+        for (c, &x) in scan.x_mm.iter().enumerate() {
+            for (t, o) in offsets_mm.iter().enumerate() {
+                let ix = gx.binary_search(&key(x + o[0])).expect("collected above");
+                let iy = gy.binary_search(&key(y + o[1])).expect("collected above");
+                sum[[iy, ix]] += scan.taxels[[r, c, t]] - rule.thresholds[t];
+                count[[iy, ix]] = count[[iy, ix]].saturating_add(1);
+            }
+        }
+    }
+    let mean = Array2::from_shape_fn(sum.dim(), |rc| {
+        if count[rc] == 0 {
+            0.0
+        } else {
+            sum[rc] / f64::from(count[rc])
+        }
+    });
+    let mask = mean.mapv(|v| v > 0.0);
+    let to_mm = |v: &[i64]| v.iter().map(|&k| k as f64 / 1e3).collect::<Vec<_>>();
+    let (rows, cols) = mean.dim();
+    let taxels = Array3::from_shape_fn((rows, cols, 1), |(r, c, _)| mean[[r, c]]);
+    let fine = RasterScan::new(to_mm(&gx), to_mm(&gy), taxels, scan.unit)?;
+    Ok(TaxelMap {
+        mask,
+        scan: fine,
+        samples: count,
+    })
+}
+
 /// Percentile of sorted finite values with linear interpolation (numpy's default).
 fn percentile_sorted(v: &[f64], q: f64) -> f64 {
     let pos = q / 100.0 * (v.len() - 1) as f64;
@@ -297,6 +426,50 @@ mod tests {
             assert!((percentile_sorted(&v, q) - want).abs() < 1e-12);
         }
         assert_eq!(percentile_sorted(&[5.0], 37.0), 5.0);
+    }
+
+    #[test]
+    fn per_taxel_map_rejects_bad_input_and_keeps_the_outline_uneroded() {
+        let scan = RasterScan::new(
+            vec![0.0, 3.0],
+            vec![0.0],
+            ndarray::Array3::zeros((1, 2, 2)),
+            tactile_core::Unit::Raw,
+        )
+        .unwrap();
+        let rule = ThresholdRule::new(vec![0.5, 0.5]).unwrap();
+        assert!(per_taxel_map(&scan, &[[0.0, 0.0]], &rule).is_err());
+        assert!(per_taxel_map(&scan, &[[0.0, 0.0], [f64::NAN, 0.0]], &rule).is_err());
+        let r1 = ThresholdRule::new(vec![0.5]).unwrap();
+        assert!(per_taxel_map(&scan, &[[0.0, 0.0], [1.0, 0.0]], &r1).is_err());
+        // The case that failed (issue 13): a 1-D scan over a 12 mm plate with taxels at
+        // -4.5, 0, +4.5 mm. The every-taxel rule needs all three over the plate, so only
+        // taps within 1.5 mm of its middle are object (the plate shrinks to 3 mm); the
+        // per-taxel map keeps the 12 mm.
+        let offs = [[-4.5, 0.0], [0.0, 0.0], [4.5, 0.0]];
+        let xs: Vec<f64> = (0..13).map(|c| 3.0 * c as f64).collect();
+        let plate = |x: f64| (12.0..24.0).contains(&x);
+        let t = ndarray::Array3::from_shape_fn((1, 13, 3), |(_, c, k)| {
+            if plate(xs[c] + offs[k][0]) { 5.0 } else { 0.0 }
+        });
+        let scan = RasterScan::new(xs.clone(), vec![0.0], t, tactile_core::Unit::Raw).unwrap();
+        let rule = ThresholdRule::new(vec![1.0; 3]).unwrap();
+        let every = rule.label_scan(&scan).unwrap();
+        let every_mm = 3.0 * every.iter().filter(|&&b| b).count() as f64;
+        let m = per_taxel_map(&scan, &offs, &rule).unwrap();
+        let on: Vec<f64> = m
+            .scan
+            .x_mm
+            .iter()
+            .zip(m.mask.iter())
+            .filter(|(_, b)| **b)
+            .map(|(x, _)| *x)
+            .collect();
+        assert!(every_mm <= 6.0, "{every_mm}");
+        assert_eq!(on.first().copied(), Some(12.0));
+        assert_eq!(on.last().copied(), Some(22.5));
+        assert!(on.iter().all(|&x| plate(x)));
+        assert!(m.samples.iter().all(|&n| n >= 1));
     }
 
     #[test]

@@ -11,6 +11,9 @@
 //! - [`config`]: the settings of a scan, shared by the simulator and the real device
 //!   ([`ScanConfig`] with the coarse and fine presets, [`TapConfig`]; both also re-exported
 //!   from [`scanner`]).
+//! - [`drift`]: between-scan (session) effects — ambient pressure, temperature residual,
+//!   preload, rubber gain, tap force — with their sources ([`DriftParams`],
+//!   [`SessionDrift`]).
 //! - [`procedure`]: the tap / raster procedure shared by the simulator and the real device
 //!   ([`procedure::ScannerDevice`], [`procedure::ScannerPhysics`],
 //!   [`procedure::ScannerShell`]).
@@ -21,7 +24,7 @@
 //!   device emulator for tests.
 //!
 //! Module dependencies run one way; each module uses only modules to its left:
-//! `spec, objects ← sim ← config ← procedure ← scanner, serial`.
+//! `spec, objects, drift ← sim ← config ← procedure ← scanner, serial`.
 //!
 //! Everything is deterministic given its seed.
 //!
@@ -37,6 +40,7 @@
 //! [`Gripper`]: tactile_core::Gripper
 
 pub mod config;
+pub mod drift;
 pub mod objects;
 pub mod procedure;
 pub mod scanner;
@@ -45,7 +49,8 @@ pub mod sim;
 pub mod spec;
 
 pub use config::{ScanConfig, TapConfig};
+pub use drift::{DriftParams, SessionDrift};
 pub use objects::{ObjectKind, SimObject};
-pub use scanner::{R12Scanner, ScanResult, scan_from_recording, simulate_scans};
+pub use scanner::{R12Scanner, ScanResult, scan_from_recording, simulate_scan, simulate_scans};
 pub use sim::ContactModel;
 pub use spec::{TakkTileFingertip, TakkTileSpec};

@@ -196,9 +196,10 @@ impl SimObject {
     /// One of paper 4's shapes with a random placement inside the rectangle
     /// `area_min_mm ..= area_max_mm` and a random orientation in `[0, 2π)`, from `seed`.
     ///
-    /// The centre is drawn so that the whole object stays inside the rectangle when the
-    /// object fits (centre range shrunk by the object's circumradius); along an axis where
-    /// it does not fit, the centre is drawn anywhere in the rectangle.
+    /// The orientation is drawn first; the centre is then drawn so that the whole rotated
+    /// object stays inside the rectangle when it fits (centre range shrunk by the rotated
+    /// outline's extent on each side); along an axis where it does not fit, the centre is
+    /// drawn anywhere in the rectangle.
     ///
     /// ```
     /// use tactile_hw::takktile::{ObjectKind, SimObject};
@@ -230,18 +231,29 @@ impl SimObject {
             ));
         }
         let outline = kind.outline_mm();
-        let radius = outline.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let u = [rng.random::<f64>(), rng.random::<f64>()];
+        let angle = std::f64::consts::TAU * rng.random::<f64>();
+        // The extent of the *rotated* outline around its origin: a 2 cm-wide strip of
+        // placements is not lost to the circumradius of an elongated shape (issue 13: the
+        // right triangle's circumradius, 37 mm, exceeds half of the fine scan's 68 mm).
+        let (s, c) = angle.sin_cos();
+        let mut ext = [[f64::INFINITY, f64::NEG_INFINITY]; 2];
+        for &[x, y] in &outline {
+            for (k, v) in [c * x - s * y, s * x + c * y].into_iter().enumerate() {
+                ext[k][0] = ext[k][0].min(v);
+                ext[k][1] = ext[k][1].max(v);
+            }
+        }
         let mut centre = [0.0; 2];
         for k in 0..2 {
-            let (lo, hi) = if area_max_mm[k] - area_min_mm[k] > 2.0 * radius {
-                (area_min_mm[k] + radius, area_max_mm[k] - radius)
+            let (lo, hi) = if area_max_mm[k] - area_min_mm[k] > ext[k][1] - ext[k][0] {
+                (area_min_mm[k] - ext[k][0], area_max_mm[k] - ext[k][1])
             } else {
                 (area_min_mm[k], area_max_mm[k])
             };
-            centre[k] = lo + (hi - lo) * rng.random::<f64>();
+            centre[k] = lo + (hi - lo) * u[k];
         }
-        let angle = std::f64::consts::TAU * rng.random::<f64>();
         Self::placed(kind, centre, angle)
     }
 

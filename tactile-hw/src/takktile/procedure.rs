@@ -12,7 +12,12 @@ use tactile_core::{
     Recording, Sensor, Unit,
 };
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
 use super::config::{ScanConfig, TapConfig};
+use super::drift::SessionDrift;
 use super::objects::SimObject;
 use super::sim::{ContactModel, DEFAULT_CELL_MM};
 use super::spec::{N_TAXELS, PAD_NAME, TakkTileFingertip, TakkTileSpec};
@@ -65,6 +70,10 @@ pub struct ScannerPhysics {
     coverage: Option<([f64; 2], [f64; N_TAXELS])>,
     clock_s: f64,
     travel_speed_mm_per_s: f64,
+    session: SessionDrift,
+    tap_rng: ChaCha8Rng,
+    /// Indentation jitter of the current tap and the tap point it belongs to.
+    tap_jitter: Option<([f64; 2], f64)>,
 }
 
 impl ScannerPhysics {
@@ -93,7 +102,24 @@ impl ScannerPhysics {
             coverage: None,
             clock_s: 0.0,
             travel_speed_mm_per_s,
+            session: SessionDrift::default(),
+            tap_rng: ChaCha8Rng::seed_from_u64(0),
+            tap_jitter: None,
         })
+    }
+
+    /// Set the between-scan effects of this session ([`crate::takktile::drift`]); the
+    /// per-tap indentation jitter is drawn from the session's seed, a fresh value whenever
+    /// the finger moves to a new tap point.
+    pub fn set_session(&mut self, session: SessionDrift) {
+        self.tap_rng = ChaCha8Rng::seed_from_u64(session.seed ^ 0x5EED_7A95);
+        self.session = session;
+        self.tap_jitter = None;
+    }
+
+    /// The session's effects.
+    pub fn session(&self) -> &SessionDrift {
+        &self.session
     }
 
     /// Put an object on the table (or clear it).
@@ -155,8 +181,19 @@ impl ScannerDevice for ScannerPhysics {
             }
         };
         let top = self.object.as_ref().map_or(0.0, |o| o.thickness_mm);
-        let p = self.contact.pressure_kpa(&cov, top - z);
-        self.fingertip.set_pressure_kpa(p)?;
+        let jitter = match self.tap_jitter {
+            Some((xy, j)) if xy == [x, y] => j,
+            _ => {
+                let n: f64 = StandardNormal.sample(&mut self.tap_rng);
+                let j = self.session.depth_tap_std_mm * n;
+                self.tap_jitter = Some(([x, y], j));
+                j
+            }
+        };
+        let depth = top - z + self.session.depth_offset_mm + jitter;
+        let p = self.contact.pressure_kpa(&cov, depth);
+        self.fingertip
+            .set_pressure_kpa(self.session.sensed_kpa(p))?;
         self.clock_s += 1.0 / self.fingertip.spec().rate_hz;
         Ok(self.fingertip.sample())
     }

@@ -36,6 +36,7 @@ use tactile_core::{
 };
 
 pub use super::config::{ScanConfig, TapConfig};
+use super::drift::{DriftParams, SessionDrift};
 use super::objects::{ObjectKind, SimObject};
 use super::procedure::{ScannerPhysics, ScannerShell, assemble};
 use super::sim::ContactModel;
@@ -100,6 +101,11 @@ impl R12Scanner {
         let shell = ScannerShell::new(DEVICE_NAME, &spec, tap)?;
         let physics = ScannerPhysics::new(spec, tap.travel_speed_mm_per_s, seed)?;
         Ok(Self { physics, shell })
+    }
+
+    /// Set the between-scan effects of the session ([`crate::takktile::drift`]).
+    pub fn set_session(&mut self, session: SessionDrift) {
+        self.physics.set_session(session);
     }
 
     /// Put an object on the table (or clear it with `None`).
@@ -315,6 +321,44 @@ pub fn simulate_scans(
         }
     }
     Ok(out)
+}
+
+/// One scan of `kind` in its own session: placement (centre inside the grid's tap area so
+/// that the whole object fits when it can, random orientation), sensor noise and — with
+/// `drift` — the session's between-scan effects, all derived from `seed` and the kind.
+/// Without drift the scan equals the first scan of
+/// [`simulate_scans`]`(&[kind], 1, config, spec, seed)`.
+///
+/// ```
+/// use tactile_hw::takktile::{DriftParams, ObjectKind, ScanConfig, TakkTileSpec, simulate_scan};
+/// let cfg = ScanConfig { cols: 10, rows: 6, ..ScanConfig::coarse() };
+/// let spec = TakkTileSpec::paper_units();
+/// let a = simulate_scan(ObjectKind::Circle, &cfg, &spec, None, 3).unwrap();
+/// let b = simulate_scan(ObjectKind::Circle, &cfg, &spec, Some(&DriftParams::default()), 3).unwrap();
+/// assert_eq!(a.object, b.object); // same placement, another session
+/// assert_ne!(a.scan, b.scan);
+/// ```
+///
+/// # Errors
+/// As [`R12Scanner::new`], [`R12Scanner::scan`] and [`DriftParams::check`].
+pub fn simulate_scan(
+    kind: ObjectKind,
+    config: &ScanConfig,
+    spec: &TakkTileSpec,
+    drift: Option<&DriftParams>,
+    seed: u64,
+) -> Result<ScanResult> {
+    config.check()?;
+    let (lo, hi) = config.tap_area_mm();
+    let kind_index = ObjectKind::ALL.iter().position(|&k| k == kind).unwrap_or(0) as u64;
+    let s = splitmix64(splitmix64(splitmix64(seed) ^ kind_index));
+    let obj = SimObject::random_placement(kind, lo, hi, s)?;
+    let mut sc = R12Scanner::new(spec.clone(), TapConfig::default(), splitmix64(s))?;
+    if let Some(d) = drift {
+        sc.set_session(d.draw(splitmix64(s ^ 0xD81F_7000))?);
+    }
+    sc.place(Some(obj));
+    sc.scan(config)
 }
 
 /// SplitMix64's finaliser: decorrelates derived seeds.

@@ -1,0 +1,425 @@
+//! Paper 4, *Tactile object recognition robotic system using supervised machine learning*,
+//! end to end on the simulated TakkTile fingertip and R-12 scanner of
+//! [`tactile_hw::takktile`], with the shape experiment of issue 13 ([`experiment`]).
+//!
+//! 1. Scan: per scan configuration (coarse 34 × 20 taps at 3 × 5 mm; fine 2 × 2 mm over
+//!    the paper's 70 × 80 mm, [`tactile_hw::takktile::ScanConfig::fine_full_area`] — the
+//!    34 × 20 array at 2 mm covers 66 × 38 mm, narrower than the 6 cm circle) and object
+//!    (4 cm square, 6 cm circle, right triangle with 5 cm legs, pentagon with 2 cm sides),
+//!    one training scan and one test scan per placement seed (25 evaluation seeds, `quick`
+//!    5), each with its own position, orientation, noise and between-scan drift
+//!    ([`tactile_hw::takktile::drift`]).
+//! 2. Label: paper 4's Table 1 rule ([`tactile_features::ThresholdRule`]: a pixel is object
+//!    when every taxel exceeds its threshold), thresholds estimated from the *training*
+//!    scan's air readings and applied to the test scans, as the paper did.
+//! 3. Classify pixels: kNN (k = 5), Gaussian naive Bayes, kernel-density naive Bayes,
+//!    linear SVM, RBF SVM, trained once on the training scan; Table 2 = pixel accuracy
+//!    pooled over the test scans, with drift and drift-free (labelled column).
+//! 4. Shape: every stage of [`experiment`] (true outline rasterized, threshold labels, the
+//!    five classifiers' maps, the per-taxel map) → [`tactile_features::estimate_shape`] at
+//!    T ∈ {3, 5, 10, 20, 30}: confusion matrices and recognition rates per stage.
+//! 5. Figures ([`figures`]): per-stage SVGs for the first placement of every object.
+//!
+//! Writes `report.md`, `results.json` (`{"paper": 4, "seeds": …, "stages": […],
+//! "pixels": […]}`) and SVG figures into `out/paper4/`.
+
+pub mod experiment;
+pub mod figures;
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+use tactile_core::{Labels, PluginConfig, RasterScan, TabularDataset};
+use tactile_features::{ShapeClass, ShapeParams, ThresholdRule};
+use tactile_hw::takktile::{DriftParams, ObjectKind, ScanConfig, TakkTileSpec};
+
+use super::{ReproduceOptions, Summary, load_reference, prepare_output};
+use crate::report;
+use crate::{EvalError, Result};
+use experiment::{ExperimentOptions, ExperimentResult, PixelTally, STAGES};
+
+/// The T values of the paper's ε = T/100 × outline length.
+pub const T_VALUES: [f64; 5] = [3.0, 5.0, 10.0, 20.0, 30.0];
+
+/// (our name, registry config, reference JSON key)
+fn classifiers() -> Vec<(&'static str, PluginConfig, &'static str)> {
+    vec![
+        (
+            "knn5",
+            PluginConfig::with_params("knn", serde_json::json!({"k": 5})),
+            "knn_k5",
+        ),
+        (
+            "gaussian_nb",
+            PluginConfig::named("gaussian_nb"),
+            "naive_bayes_gaussian",
+        ),
+        (
+            "kde_nb",
+            PluginConfig::named("kde_nb"),
+            "naive_bayes_kernel",
+        ),
+        (
+            "svm_linear",
+            PluginConfig::named("svm_linear"),
+            "svm_linear",
+        ),
+        ("svm_rbf", PluginConfig::named("svm_rbf"), "svm_rbf"),
+    ]
+}
+
+/// The reference JSON's key of a shape.
+fn ref_shape(kind: ObjectKind) -> &'static str {
+    match kind {
+        ObjectKind::Square => "square",
+        ObjectKind::Circle => "circle",
+        ObjectKind::RightTriangle => "triangle",
+        ObjectKind::Pentagon => "pentagon",
+    }
+}
+
+fn expected_shape(kind: ObjectKind) -> ShapeClass {
+    match kind {
+        ObjectKind::Square => ShapeClass::Square,
+        ObjectKind::Circle => ShapeClass::Circle,
+        ObjectKind::RightTriangle => ShapeClass::Triangle,
+        ObjectKind::Pentagon => ShapeClass::Pentagon,
+    }
+}
+
+fn feat(e: tactile_features::FeatureError) -> EvalError {
+    EvalError::Core(tactile_core::Error::Device {
+        device: "shape estimation".into(),
+        reason: e.to_string(),
+    })
+}
+
+/// A scan as a pixels × 6 table labelled by `rule` (class 0 "background", 1 "object").
+///
+/// # Errors
+/// Shape errors of the rule.
+pub fn pixel_dataset(scan: &RasterScan, rule: &ThresholdRule) -> Result<TabularDataset> {
+    let px = scan.pixels();
+    let y = rule.label_classes(px.view()).map_err(feat)?;
+    let labels = Labels::new(vec!["background".into(), "object".into()], y)?;
+    let names = (1..=scan.n_taxels()).map(|t| format!("S{t}")).collect();
+    Ok(TabularDataset::new(px, names, labels)?)
+}
+
+/// One classifier on one object: train scan → test scan.
+
+fn fmt_acc(v: Option<f64>) -> String {
+    v.map_or("—".into(), |a| format!("{:.2}", 100.0 * a))
+}
+
+/// The placements of a run: 25 evaluation seeds (5 with `quick`).
+pub fn placements(quick: bool) -> Vec<u64> {
+    let n = if quick { 5 } else { 25 };
+    experiment::EVAL_SEEDS.take(n).collect()
+}
+
+#[derive(Serialize)]
+struct Seeds {
+    development: [u64; 2],
+    evaluation: Vec<u64>,
+    offset: u64,
+    training_scan_tag: u64,
+}
+
+fn pixel_acc(
+    res: &ExperimentResult,
+    scan: &str,
+    cond: &str,
+    clf: &str,
+    shape: &str,
+) -> Option<f64> {
+    res.pixels
+        .iter()
+        .find(|p: &&PixelTally| {
+            p.scan == scan && p.condition == cond && p.classifier == clf && p.shape == shape
+        })
+        .and_then(|p| p.accuracy())
+}
+
+/// Run the reproduction (see the module docs).
+///
+/// # Errors
+/// [`EvalError::WouldOverwrite`] when outputs exist and `force` is off; simulator,
+/// classifier or I/O errors.
+pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
+    let (dir, json, md_path) = prepare_output(opts, "paper4")?;
+    let reference = load_reference("paper4_takktile_shapes.json");
+    let refv = reference.as_ref().ok();
+    let spec = TakkTileSpec::paper_units();
+    let eopts = ExperimentOptions {
+        placements: placements(opts.quick),
+        seed: opts.seed,
+        drift: Some(DriftParams::default()),
+        drift_free_column: true,
+        shape: ShapeParams::default(),
+        keep_for_figures: 1,
+    };
+    let res = experiment::run(&eopts, &spec)?;
+    let clfs = classifiers();
+
+    // ---- Table 2 (coarse), drift | drift-free | paper
+    let mut table = String::new();
+    let _ = writeln!(
+        table,
+        "{:<12} {:>22} {:>22} {:>22} {:>22} {:>22}",
+        "classifier",
+        "square d|0|pap",
+        "circle d|0|pap",
+        "triangle d|0|pap",
+        "pentagon d|0|pap",
+        "mean d|0|pap"
+    );
+    let mut md_table = String::from(
+        "| classifier | square | circle | triangle | pentagon | mean | time (s), all placements |\n|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for (name, _, rkey) in &clfs {
+        let mut cells = Vec::new();
+        let (mut d_acc, mut f_acc) = (Vec::new(), Vec::new());
+        for kind in ObjectKind::ALL {
+            let d = pixel_acc(&res, "coarse", "drift", name, ref_shape(kind));
+            let f = pixel_acc(&res, "coarse", "drift_free", name, ref_shape(kind));
+            d_acc.extend(d);
+            f_acc.extend(f);
+            let paper =
+                refv.and_then(|v| v["pixel_accuracy_percent"][rkey][ref_shape(kind)].as_f64());
+            cells.push(format!(
+                "{} \\| {} \\| {}",
+                fmt_acc(d),
+                fmt_acc(f),
+                paper.map_or("—".into(), |p| format!("{p:.2}"))
+            ));
+        }
+        let mean = |v: &[f64]| (v.len() == 4).then(|| v.iter().sum::<f64>() / 4.0);
+        let pmean = refv.and_then(|v| v["pixel_accuracy_percent"][rkey]["mean"].as_f64());
+        cells.push(format!(
+            "{} \\| {} \\| {}",
+            fmt_acc(mean(&d_acc)),
+            fmt_acc(mean(&f_acc)),
+            pmean.map_or("—".into(), |p| format!("{p:.2}"))
+        ));
+        let secs: f64 = res
+            .pixels
+            .iter()
+            .filter(|p| p.scan == "coarse" && p.condition == "drift" && p.classifier == *name)
+            .map(|p| p.seconds)
+            .sum();
+        let _ = writeln!(
+            table,
+            "{:<12} {}",
+            name,
+            cells
+                .iter()
+                .map(|c| format!("{:>22}", c.replace("\\|", "|")))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        let _ = writeln!(md_table, "| {name} | {} | {secs:.3} |", cells.join(" | "));
+    }
+    let mut fine_md = String::from(
+        "| object | coarse 3 × 5 mm, drift | fine 2 × 2 mm, drift | coarse, drift-free | fine, drift-free | coarse (paper) | fine (paper) |\n|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for kind in ObjectKind::ALL {
+        let s = ref_shape(kind);
+        let pc = refv.and_then(|v| v["pixel_accuracy_percent"]["svm_rbf"][s].as_f64());
+        let pf = refv.and_then(|v| v["fine_scan_accuracy_percent"][s].as_f64());
+        let _ = writeln!(
+            fine_md,
+            "| {s} | {} | {} | {} | {} | {} | {} |",
+            fmt_acc(pixel_acc(&res, "coarse", "drift", "svm_rbf", s)),
+            fmt_acc(pixel_acc(&res, "fine", "drift", "svm_rbf", s)),
+            fmt_acc(pixel_acc(&res, "coarse", "drift_free", "svm_rbf", s)),
+            fmt_acc(pixel_acc(&res, "fine", "drift_free", "svm_rbf", s)),
+            pc.map_or("—".into(), |p| format!("{p:.2}")),
+            pf.map_or("—".into(), |p| format!("{p:.2}"))
+        );
+    }
+
+    let main_stages = ["truth", "labels", "svm_rbf", "per_taxel"];
+    let other_stages = ["knn5", "gaussian_nb", "kde_nb", "svm_linear"];
+    let rates_md = experiment::rate_table_md(&res, &main_stages);
+    let others_md = experiment::rate_table_md(&res, &other_stages);
+    let rate = |scan: &str, stage: &str, t: f64| {
+        res.stages
+            .iter()
+            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
+            .map_or(0.0, |x| x.rate())
+    };
+    let mut rates_txt = String::new();
+    let _ = writeln!(
+        rates_txt,
+        "{:<8} {:<10} {}",
+        "scan",
+        "stage",
+        T_VALUES.map(|t| format!("T={t:<4}")).join(" ")
+    );
+    for scan in ["coarse", "fine"] {
+        for stage in main_stages {
+            let _ = writeln!(
+                rates_txt,
+                "{scan:<8} {stage:<10} {}",
+                T_VALUES
+                    .map(|t| format!("{:>5.0} %", 100.0 * rate(scan, stage, t)))
+                    .join(" ")
+            );
+        }
+    }
+
+    // ---- figures
+    let mut plots = Vec::new();
+    let fig_params = ShapeParams::default();
+    for kept in &res.kept {
+        for stage in main_stages {
+            if let Some(f) = figures::stage_figure(kept, stage, &fig_params, &dir, opts.force)? {
+                plots.push(f);
+            }
+        }
+    }
+
+    let n_place = eopts.placements.len();
+    let seeds_line = format!(
+        "Placement seeds: evaluation {}–{} ({n_place} per object and scan; `--seed` offset {}). Development seeds {}–{} (every rule and default of the estimator and the simulator was chosen on those, never on these). Training scans: seed {} + offset.",
+        eopts.placements.first().copied().unwrap_or(0),
+        eopts.placements.last().copied().unwrap_or(0),
+        opts.seed,
+        experiment::DEV_SEEDS.start,
+        experiment::DEV_SEEDS.end - 1,
+        experiment::TRAIN_TAG,
+    );
+    let (t_sim, t_clf, t_est) = res.seconds;
+
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "Paper 4 — TakkTile 2x3 raster scan on the simulated R-12; {seeds_line}"
+    );
+    let _ = writeln!(
+        text,
+        "pixel accuracy % (coarse scan), with drift | drift-free | paper:"
+    );
+    text.push_str(&table);
+    let _ = writeln!(
+        text,
+        "\nshape recognition rate over {} objects x {n_place} placements, per stage and T:",
+        ObjectKind::ALL.len()
+    );
+    text.push_str(&rates_txt);
+    let _ = writeln!(
+        text,
+        "\nwall time: simulate {t_sim:.1} s, classifiers {t_clf:.1} s, shape estimation {t_est:.1} s"
+    );
+
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Paper 4 reproduction: TakkTile raster scan, per-pixel classifiers, Douglas–Peucker shapes\n"
+    );
+    let coarse = ScanConfig::coarse();
+    let fine = ScanConfig::fine_full_area();
+    let _ = writeln!(
+        md,
+        "Device: `tactile_hw::takktile` (TakkTile 2 × 3 MPL115A2 under rubber, R-12 arm). Coarse grid {} × {} taps at {} × {} mm; fine grid {} × {} taps at {} × {} mm (the paper's 70 × 80 mm). {seeds_line}\n",
+        coarse.cols,
+        coarse.rows,
+        coarse.step_x_mm,
+        coarse.step_y_mm,
+        fine.cols,
+        fine.rows,
+        fine.step_x_mm,
+        fine.step_y_mm
+    );
+    let _ = writeln!(
+        md,
+        "## Table 2: pixel accuracy (%), with between-scan drift \\| drift-free \\| paper\n\nOne training scan per object (thresholds from its air readings, every classifier trained on it), {n_place} test scans per object pooled; the test scans' labels are the training rule applied to their readings, as in the paper. *With drift*: each test scan is its own session (`tactile_hw::takktile::drift` defaults: ambient pressure, temperature residual, preload, rubber gain, tap force). *Drift-free*: the same placements without those effects (the setting of the reproduction before issue 13).\n\n{md_table}"
+    );
+    let _ = writeln!(md, "## Coarse vs fine scan (RBF SVM)\n\n{fine_md}");
+    let _ = writeln!(
+        md,
+        "## Shape recognition per stage (test scans with drift)\n\nRecognition rate over 4 objects × {n_place} placements. Stages: `truth` = the true outline rasterized at the scan's pitch (tap point inside the object, no sensor); `labels` = the training rule's labels of the test scan; `svm_rbf` = the RBF SVM's pixel map; `per_taxel` = every taxel's reading at its own offset, above its own threshold (a finer image than the tap grid).\n\n{rates_md}\nThe other four classifiers' maps:\n\n{others_md}"
+    );
+    for t in [5.0, 20.0] {
+        let _ = writeln!(
+            md,
+            "Per object at T = {t}:\n\n{}",
+            experiment::per_object_md(&res, &STAGES, t)
+        );
+    }
+    let _ = writeln!(md, "## Shape confusion matrices\n");
+    for scan in ["coarse", "fine"] {
+        for stage in main_stages {
+            for t in [5.0, 20.0] {
+                if let Some(x) = res
+                    .stages
+                    .iter()
+                    .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
+                {
+                    let _ = writeln!(
+                        md,
+                        "**{scan}, {stage}, T = {t}** ({:.0} %)\n\n{}",
+                        100.0 * x.rate(),
+                        experiment::confusion_md(x)
+                    );
+                }
+            }
+        }
+    }
+    let _ = writeln!(md, "## Diagnosis\n\n{}\n", diagnosis(&res));
+    let _ = writeln!(
+        md,
+        "## Time\n\nSimulation {t_sim:.1} s, classifiers (fit + predict) {t_clf:.1} s, shape estimation {t_est:.1} s (wall time of this run).\n"
+    );
+    let _ = writeln!(md, "## Figures\n");
+    for p in &plots {
+        let _ = writeln!(md, "![{0}]({0})\n", p.display());
+    }
+    let mut files: Vec<_> = plots.iter().map(|p| dir.join(p)).collect();
+    let doc = serde_json::json!({
+        "paper": 4,
+        "seeds": Seeds {
+            development: [experiment::DEV_SEEDS.start, experiment::DEV_SEEDS.end - 1],
+            evaluation: eopts.placements.clone(),
+            offset: opts.seed,
+            training_scan_tag: experiment::TRAIN_TAG,
+        },
+        "drift": DriftParams::default(),
+        "stages": res.stages,
+        "pixels": res.pixels,
+        "reference": refv,
+    });
+    report::write_pretty_json(&json, &doc, opts.force)?;
+    report::write_markdown(&md_path, &md, opts.force)?;
+    files.push(json);
+    files.push(md_path);
+    Ok(Summary {
+        paper: 4,
+        files,
+        text,
+    })
+}
+
+/// The diagnosis paragraph, with this run's numbers.
+fn diagnosis(res: &ExperimentResult) -> String {
+    let rate = |scan: &str, stage: &str, t: f64| {
+        res.stages
+            .iter()
+            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
+            .map_or(0.0, |x| 100.0 * x.rate())
+    };
+    format!(
+        "At T = 5: coarse truth {:.0} %, labels {:.0} %, RBF SVM {:.0} %, per-taxel {:.0} %; fine truth {:.0} %, labels {:.0} %, RBF SVM {:.0} %, per-taxel {:.0} %. At the paper's T = 20: coarse truth {:.0} %, fine truth {:.0} % — taken literally, ε = 20 % of the outline length collapses a convex ring to two points, so T = 20 cannot recognise any polygon.",
+        rate("coarse", "truth", 5.0),
+        rate("coarse", "labels", 5.0),
+        rate("coarse", "svm_rbf", 5.0),
+        rate("coarse", "per_taxel", 5.0),
+        rate("fine", "truth", 5.0),
+        rate("fine", "labels", 5.0),
+        rate("fine", "svm_rbf", 5.0),
+        rate("fine", "per_taxel", 5.0),
+        rate("coarse", "truth", 20.0),
+        rate("fine", "truth", 20.0),
+    )
+}
