@@ -99,6 +99,7 @@ fn development_seeds_truth_stage() {
         drift_free_column: false,
         shape: ShapeParams::default(),
         keep_for_figures: 0,
+        keep_outcomes: false,
     };
     let res = experiment::run(&opts, &TakkTileSpec::paper_units()).unwrap();
     let get = |scan: &str, stage: &str, t: f64| {
@@ -121,4 +122,31 @@ fn development_seeds_truth_stage() {
         );
     }
     assert!(res.kept.is_empty());
+}
+
+/// The case that failed (issue 13, development seed 0): the coarse scan of the right
+/// triangle in a drift session, labelled by the training scan's every-taxel rule. The
+/// labelled region is the triangle eroded by the taxel block, its corners lie inside the
+/// object, and the old fill veto (unsigned turning angle + disc fill) dropped two of the
+/// three corners; the signed turning angle keeps them.
+#[test]
+fn fill_veto_dropped_the_corners_of_an_eroded_triangle() {
+    use tactile_features::{BaselineParams, ShapeClass, ThresholdRule, estimate_shape};
+    use tactile_hw::takktile::{DriftParams, ObjectKind, ScanConfig, simulate_scan};
+    let spec = TakkTileSpec::paper_units();
+    let cfg = ScanConfig::coarse();
+    let kind = ObjectKind::RightTriangle;
+    let train = simulate_scan(kind, &cfg, &spec, None, experiment::TRAIN_TAG).unwrap();
+    let rule = ThresholdRule::from_scan(&train.scan, &BaselineParams::default()).unwrap();
+    let test = simulate_scan(kind, &cfg, &spec, Some(&DriftParams::default()), 0).unwrap();
+    let mask = rule.label_scan(&test.scan).unwrap();
+    let new = estimate_shape(&mask, &test.scan, &ShapeParams::default()).unwrap();
+    assert_eq!(new.shape, ShapeClass::Triangle, "{new:?}");
+    let old = ShapeParams {
+        fill_veto: true,
+        ..ShapeParams::default()
+    };
+    let old = estimate_shape(&mask, &test.scan, &old).unwrap();
+    assert_ne!(old.shape, ShapeClass::Triangle, "{old:?}");
+    assert!(old.turn_deg.iter().filter(|&&t| t >= 52.0).count() >= 3);
 }

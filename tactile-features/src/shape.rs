@@ -70,8 +70,24 @@ impl ShapeClass {
 ///   reference is the median fill over all frame points;
 /// * the vertices with the largest turning angle (merged when closer than max(L, R)) are
 ///   the significant points, at most `max_significant`;
-/// * a significant point is a **sharp edge** when its turning angle is at least
-///   `min_turn_deg` and its fill at most `fill_ratio` × the reference.
+/// * a significant point is a **sharp edge** when its *signed* turning angle is at least
+///   `min_turn_deg`: the outer frame runs counter-clockwise (it is ordered by angle around
+///   the centre), so a convex corner turns left (positive cross product of the two chords)
+///   and a concave notch turns right (negative) — the sign tells them apart from geometry
+///   alone.
+///
+/// **Why not the fill test (issue 13).** Before issue 13 the angle was unsigned and a sharp
+/// edge also needed a disc fill of at most `fill_ratio` × the reference (convex corners are
+/// emptier than a straight boundary, notches fuller). That holds when the mask and the
+/// readings show the same region. The paper's every-taxel rule does not: it marks a tap as
+/// object only when the whole 2 × 3 taxel block is over the object, so the labelled region
+/// is the object eroded by the block's half-size (≈ 3–4.5 mm on the TakkTile, see
+/// `tactile_hw::takktile::sim`), and a corner of the eroded mask lies inside the object
+/// where the readings around it are full. On the development seeds 0–9 the fill veto
+/// dropped real corners (a right triangle's 45° corners read fill 0.86 against a boundary
+/// median of 0.84 and came out as `Other(2)`); the sign keeps them (test
+/// `fill_veto_dropped_the_corners_of_an_eroded_triangle` in `tactile-eval/tests/reproduce_paper4.rs`). `fill_veto: true` restores the old rule; `fill`
+/// and `boundary_fill` are still reported.
 ///
 /// The defaults (T = 5, L = 0.5 r_eq, 52°, ratio 1, 5 points) were chosen from first
 /// principles (52° lies between the circle's ≈ 29° and the pentagon's 72°) and checked on
@@ -95,6 +111,10 @@ pub struct ShapeParams {
     pub fill_ratio: f64,
     /// Smallest local turning angle of a sharp edge, degrees in [0, 180) (default 52).
     pub min_turn_deg: f64,
+    /// The rule before issue 13: unsigned turning angles, and a sharp edge must also pass
+    /// the disc-fill test (default false: signed turning angles, convex corners only, no
+    /// fill test — see the docs above).
+    pub fill_veto: bool,
 }
 
 impl Default for ShapeParams {
@@ -105,6 +125,7 @@ impl Default for ShapeParams {
             neighbourhood: 0.5,
             fill_ratio: 1.0,
             min_turn_deg: 52.0,
+            fill_veto: false,
         }
     }
 }
@@ -160,8 +181,8 @@ pub struct ShapeEstimate {
     pub epsilon_mm: f64,
     /// Disc fill at each simplified vertex (see [`ShapeParams`]).
     pub fill: Vec<f64>,
-    /// Local turning angle of the outer frame at each simplified vertex, degrees (see
-    /// [`ShapeParams`]).
+    /// Local turning angle of the outer frame at each simplified vertex, degrees (signed:
+    /// positive = convex, unless [`ShapeParams::fill_veto`]; see [`ShapeParams`]).
     pub turn_deg: Vec<f64>,
     /// The major points examined (Fig. 9 C), in outline order.
     pub significant: Vec<[f64; 2]>,
@@ -251,7 +272,11 @@ impl ShapeEstimator {
                 let w = [c[0] - v[0], c[1] - v[1]];
                 let cross = u[0] * w[1] - u[1] * w[0];
                 let dot = u[0] * w[0] + u[1] * w[1];
-                cross.abs().atan2(dot).to_degrees()
+                if p.fill_veto {
+                    cross.abs().atan2(dot).to_degrees()
+                } else {
+                    cross.atan2(dot).to_degrees()
+                }
             })
             .collect();
         // snap each simplified vertex to the sharpest frame point within `reach` of it
@@ -294,7 +319,10 @@ impl ShapeEstimator {
         let significant = chosen.iter().map(|&k| outline[snapped[k]]).collect();
         let sharp: Vec<bool> = chosen
             .iter()
-            .map(|&k| turn_deg[k] >= p.min_turn_deg && fill[k] <= p.fill_ratio * boundary_fill)
+            .map(|&k| {
+                turn_deg[k] >= p.min_turn_deg
+                    && (!p.fill_veto || fill[k] <= p.fill_ratio * boundary_fill)
+            })
             .collect();
         let sharp_edges = sharp.iter().filter(|&&s| s).count();
         Ok(ShapeEstimate {
@@ -434,4 +462,86 @@ pub fn estimate_shape(
     params: &ShapeParams,
 ) -> Result<ShapeEstimate> {
     params.check()?.estimate(mask, scan)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array3;
+    use tactile_core::Unit;
+
+    /// A right triangle with 50 mm legs at (20, 20), rotated by `rot` about its centroid,
+    /// inset by `e` mm: (mask of the inset triangle, scan whose readings show the full one).
+    fn triangle_scan(pitch: f64, e: f64, rot: f64) -> (Array2<bool>, RasterScan) {
+        let n = (100.0 / pitch) as usize + 1;
+        let g = [20.0 + 50.0 / 3.0, 20.0 + 50.0 / 3.0];
+        let (s, c) = rot.sin_cos();
+        let local = |x: f64, y: f64| {
+            let (dx, dy) = (x - g[0], y - g[1]);
+            (g[0] + c * dx + s * dy, g[1] - s * dx + c * dy)
+        };
+        let inside = |x: f64, y: f64, inset: f64| {
+            let (u, v) = local(x, y);
+            u >= 20.0 + inset && v >= 20.0 + inset && u + v <= 90.0 - inset * 2f64.sqrt()
+        };
+        let coords: Vec<f64> = (0..n).map(|i| i as f64 * pitch).collect();
+        let mask = Array2::from_shape_fn((n, n), |(r, col)| inside(coords[col], coords[r], e));
+        let taxels = Array3::from_shape_fn((n, n, 6), |(r, col, _)| {
+            if inside(coords[col], coords[r], 0.0) {
+                104.0
+            } else {
+                100.0
+            }
+        });
+        let scan = RasterScan::new(coords.clone(), coords, taxels, Unit::Raw).unwrap();
+        (mask, scan)
+    }
+
+    #[test]
+    fn eroded_triangle_is_a_triangle() {
+        // The every-taxel labels are the object eroded by the taxel block, so the mask's
+        // corners lie inside the region the readings show; the signed turning angle keeps
+        // them. (The simulated case that failed with the fill veto is in
+        // tactile-eval/tests/reproduce_paper4.rs, which can run the simulator.)
+        for k in 0..6 {
+            let rot = 0.1 + 0.5 * k as f64;
+            let (mask, scan) = triangle_scan(2.0, 5.0, rot);
+            let new = estimate_shape(&mask, &scan, &ShapeParams::default()).unwrap();
+            assert_eq!(new.shape, ShapeClass::Triangle, "rot {rot}: {new:?}");
+            assert!(new.turn_deg.iter().all(|t| t.is_finite()));
+        }
+    }
+
+    #[test]
+    fn a_notch_is_not_a_sharp_edge() {
+        // A 40 mm square with a 10 mm V-notch cut into one side: the notch's vertex turns
+        // right (negative signed angle) and is not counted.
+        let n = 51;
+        let coords: Vec<f64> = (0..n).map(|i| 2.0 * i as f64).collect();
+        let inside = |x: f64, y: f64| {
+            let in_sq = (30.0..=70.0).contains(&x) && (30.0..=70.0).contains(&y);
+            let notch = y > 70.0 - (10.0 - (x - 50.0).abs()).max(0.0);
+            in_sq && !notch
+        };
+        let mask = Array2::from_shape_fn((n, n), |(r, c)| inside(coords[c], coords[r]));
+        let taxels = Array3::from_shape_fn(
+            (n, n, 6),
+            |(r, c, _)| {
+                if mask[[r, c]] { 104.0 } else { 100.0 }
+            },
+        );
+        let scan = RasterScan::new(coords.clone(), coords, taxels, Unit::Raw).unwrap();
+        let e = estimate_shape(&mask, &scan, &ShapeParams::default()).unwrap();
+        assert!(
+            e.turn_deg.iter().any(|&t| t < -20.0) || e.sharp_edges == 4,
+            "{e:?}"
+        );
+        assert_eq!(
+            e.shape,
+            ShapeClass::Square,
+            "{:?} {:?}",
+            e.turn_deg,
+            e.sharp
+        );
+    }
 }

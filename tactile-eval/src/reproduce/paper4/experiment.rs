@@ -129,6 +129,8 @@ pub struct ExperimentOptions {
     pub shape: ShapeParams,
     /// How many placements per object keep their maps for figures.
     pub keep_for_figures: usize,
+    /// Keep every estimate in [`ExperimentResult::outcomes`].
+    pub keep_outcomes: bool,
 }
 
 /// A shape confusion matrix of one (scan, stage, T).
@@ -216,9 +218,34 @@ pub struct KeptPlacement {
     pub maps: Vec<(String, Array2<bool>, RasterScan)>,
 }
 
+/// One estimate of the experiment (for diagnosis; not written to results.json).
+#[derive(Debug, Clone, Serialize)]
+pub struct Outcome {
+    /// Scan key.
+    pub scan: &'static str,
+    /// Stage.
+    pub stage: String,
+    /// T.
+    pub t_percent: f64,
+    /// Object.
+    pub kind: ObjectKind,
+    /// Placement seed.
+    pub seed: u64,
+    /// Column of [`RECOGNISED`].
+    pub recognised: usize,
+    /// Sharp edges, outer-frame points, DP vertices, or the error.
+    pub detail: std::result::Result<(usize, usize, usize), String>,
+    /// Turning angles of the DP vertices, degrees.
+    pub turn_deg: Vec<f64>,
+    /// Disc fill at the DP vertices, and the median boundary fill.
+    pub fill: (Vec<f64>, f64),
+}
+
 /// Everything the experiment measured.
 #[derive(Debug, Clone)]
 pub struct ExperimentResult {
+    /// Every estimate, when [`ExperimentOptions::keep_outcomes`] is set.
+    pub outcomes: Vec<Outcome>,
     /// Shape confusion per (scan, stage, T).
     pub stages: Vec<StageTally>,
     /// Pixel confusions per (scan, condition, object, classifier).
@@ -295,6 +322,7 @@ pub fn run(opts: &ExperimentOptions, spec: &TakkTileSpec) -> Result<ExperimentRe
     let mut stages: Vec<StageTally> = Vec::new();
     let mut pixels: Vec<PixelTally> = Vec::new();
     let mut kept = Vec::new();
+    let mut outcomes = Vec::new();
     let (mut t_sim, mut t_clf, mut t_est) = (0.0, 0.0, 0.0);
     for setup in setups() {
         let base = stages.len();
@@ -392,6 +420,27 @@ pub fn run(opts: &ExperimentOptions, spec: &TakkTileSpec) -> Result<ExperimentRe
                             };
                             let tally = &mut stages[base + si * T_VALUES.len() + ti];
                             tally.confusion[kind_index(kind)][recognised_index(&r)] += 1;
+                            if opts.keep_outcomes {
+                                outcomes.push(Outcome {
+                                    scan: setup.key,
+                                    stage: stage.clone(),
+                                    t_percent: t,
+                                    kind,
+                                    seed: p + opts.seed,
+                                    recognised: recognised_index(&r),
+                                    turn_deg: r
+                                        .as_ref()
+                                        .map(|e| e.turn_deg.clone())
+                                        .unwrap_or_default(),
+                                    fill: r
+                                        .as_ref()
+                                        .map(|e| (e.fill.clone(), e.boundary_fill))
+                                        .unwrap_or_default(),
+                                    detail: r.map(|e| {
+                                        (e.sharp_edges, e.outline.len(), e.simplified.len())
+                                    }),
+                                });
+                            }
                         }
                     }
                     t_est += t0.elapsed().as_secs_f64();
@@ -409,6 +458,7 @@ pub fn run(opts: &ExperimentOptions, spec: &TakkTileSpec) -> Result<ExperimentRe
         }
     }
     Ok(ExperimentResult {
+        outcomes,
         stages,
         pixels,
         kept,

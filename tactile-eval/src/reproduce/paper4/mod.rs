@@ -158,6 +158,7 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
         drift_free_column: true,
         shape: ShapeParams::default(),
         keep_for_figures: 1,
+        keep_outcomes: false,
     };
     let res = experiment::run(&eopts, &spec)?;
     let clfs = classifiers();
