@@ -402,7 +402,9 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
     })
 }
 
-/// The diagnosis paragraph, with this run's numbers.
+/// The diagnosis (issue 13): why each stage loses the shape, with this run's numbers. The
+/// causes were found on the development seeds 0–9 (`cargo run --release -p tactile-eval
+/// --example paper4_dev`), never on the evaluation seeds.
 fn diagnosis(res: &ExperimentResult) -> String {
     let rate = |scan: &str, stage: &str, t: f64| {
         res.stages
@@ -410,17 +412,47 @@ fn diagnosis(res: &ExperimentResult) -> String {
             .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
             .map_or(0.0, |x| 100.0 * x.rate())
     };
-    format!(
-        "At T = 5: coarse truth {:.0} %, labels {:.0} %, RBF SVM {:.0} %, per-taxel {:.0} %; fine truth {:.0} %, labels {:.0} %, RBF SVM {:.0} %, per-taxel {:.0} %. At the paper's T = 20: coarse truth {:.0} %, fine truth {:.0} % — taken literally, ε = 20 % of the outline length collapses a convex ring to two points, so T = 20 cannot recognise any polygon.",
+    let errors = |scan: &str, stage: &str, t: f64| {
+        res.stages
+            .iter()
+            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
+            .map_or(0, |x| x.confusion.iter().map(|r| r[5]).sum::<usize>())
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Rates at T = 5 (coarse | fine): truth {:.0} | {:.0} %, labels {:.0} | {:.0} %, RBF SVM {:.0} | {:.0} %, per-taxel {:.0} | {:.0} %. At the paper's T = 20: truth {:.0} | {:.0} %, labels {:.0} | {:.0} %.\n",
         rate("coarse", "truth", 5.0),
-        rate("coarse", "labels", 5.0),
-        rate("coarse", "svm_rbf", 5.0),
-        rate("coarse", "per_taxel", 5.0),
         rate("fine", "truth", 5.0),
+        rate("coarse", "labels", 5.0),
         rate("fine", "labels", 5.0),
+        rate("coarse", "svm_rbf", 5.0),
         rate("fine", "svm_rbf", 5.0),
+        rate("coarse", "per_taxel", 5.0),
         rate("fine", "per_taxel", 5.0),
         rate("coarse", "truth", 20.0),
         rate("fine", "truth", 20.0),
-    )
+        rate("coarse", "labels", 20.0),
+        rate("fine", "labels", 20.0),
+    );
+    s.push_str(
+        "1. **T = 20 (every stage).** Taken literally, ε = 20 % of the outline length exceeds every corner's distance from the chord Douglas–Peucker splits at, so a convex ring collapses to two points: only the circle (0 sharp edges) survives, at T = 20 and T = 30, from the true outline as from any map. Not a fault of the chain but of the formula read literally; it is printed as it comes out.\n\
+2. **Truth stage, coarse scan (no sensor).** The outer frame of a shape rasterized at 3 × 5 mm is a staircase whose points sit up to half a pitch (2.5 mm in y) off the outline; over the turning angle's chords (L = 0.5 r_eq: 15 mm on the circle, 7.4 mm on the pentagon) that is ±10° per chord on the circle and more on the pentagon. The circle's true turning angle (≈ 29°) then reaches the 52° threshold at its noisiest point (`Other(1)`, `Other(2)`), and the 2 cm-sided pentagon (≈ 11 × 7 taps) is at the grid's resolution limit. A resolution limit, not a fault: the fine scan and the per-taxel map (a 1.5 × 2–3 mm image from the same taps) resolve it. The estimator works on the frame in mm throughout (frame order on index × pitch, equivalent radius from pitch_x × pitch_y), so it does not assume square pixels.\n\
+3. **Fine scan geometry (fixed).** The previous fine preset kept the paper's 34 × 20 array at 2 mm, i.e. 66 × 38 mm of taps: the 6 cm circle, the square's 5.7 cm diagonal and the right triangle do not fit in 38 mm, so their outlines were cut by the scan border (the fine scan's square coming out as a triangle). The experiment uses `ScanConfig::fine_full_area` (35 × 40 taps, the paper's 70 × 80 mm), and placements are drawn from the *rotated* outline's extent instead of its circumradius (the triangle's 37 mm circumradius left no room in 68 mm), so every object lies inside the scan.\n\
+4. **Labels stage: erosion by the taxel block.** The paper's rule marks a tap as object only when all six taxels read above their thresholds. In the simulator a tap crossing a straight edge passes through a zone from 4.5 mm outside to 4.5 mm inside the edge where some taxels read above air and some do not (the 2 × 3 block spans 9 × 7 mm, the rubber spreads each taxel's field by σ ≈ 2.6 × 2.8 mm), and the all-six boundary sits ≈ 3 mm inside the edge (more in a low-gain session): the labelled region is the object eroded by that much. Two consequences: (a) the estimator's old sharp-edge test also required a low *disc fill* of the readings around a corner, which an eroded mask's corners (inside the object) never have — it dropped the right triangle's 45° corners (development seed 0: `Other(2)`). **Fixed** in `tactile_features::shape`: a corner is convex when its *signed* turning angle is positive (the frame runs counter-clockwise), no fill test (`ShapeParams::fill_veto` keeps the old rule; test `fill_veto_dropped_the_corners_of_an_eroded_triangle`). (b) The eroded pentagon keeps 6–14 frame points on the coarse grid and the eroded circle's staircase noise grows (point 2) — a resolution loss the chain cannot undo. **Check against the paper:** Table 1's circle row goes from air (pixels 558, 559: every taxel at its air value) to interior-level rises on all six taxels (560: +3…+6, like 561–563) within one 3 mm step, and back within one step (564: one taxel +1). The simulated flat 16 × 16 mm pad with local spread needs ≈ 16 mm for that transition (first rise 7.5 mm before the edge, last taxel at interior level 9 mm after it). So the real fingertip's contact region is much smaller than the simulated flat footprint (a rounded tip) and its six readings rise together (common-mode spread through the rubber): the simulated erosion is larger than the real one. Fig. 8's edge / surface / air profiles did not survive the text extraction, so Table 1 is the only measured profile. The simulator's pad model is **not changed** in this run (a domed, common-mode pad would also re-scale Table 1's unit to ≈ 0.1 kPa and let the barometric drift dominate; see the module docs of `tactile_hw::takktile::drift`).\n\
+5. **Classifier stages.** A classifier's map inherits the labels' erosion (it learns the every-taxel rule) and adds the session: with drift, a test session with a shallower tap or a lower rubber gain reads lower rises than the training session whose thresholds were learnt, so its object region shrinks or vanishes (",
+    );
+    let _ = write!(
+        s,
+        "{} coarse and {} fine estimates of the RBF SVM's maps found no object at T = 5 on this run; labels: {} | {}). ",
+        errors("coarse", "svm_rbf", 5.0),
+        errors("fine", "svm_rbf", 5.0),
+        errors("coarse", "labels", 5.0),
+        errors("fine", "labels", 5.0),
+    );
+    s.push_str(
+        "That is the between-scan effect the paper names; the classifiers differ in how far they extrapolate below the training thresholds.\n\
+6. **Per-taxel map (beyond the paper).** Placing each taxel's reading at its own offset and labelling it by its own threshold avoids the block erosion: the map's boundary sits on the outline up to the rubber spread, on a finer grid than the taps. It recovers most of the truth stage's rate at T ≤ 5; it relies on the simulated *local* spread, which Table 1 suggests the real fingertip may not have (point 4).",
+    );
+    s
 }
