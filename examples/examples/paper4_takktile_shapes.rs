@@ -1,6 +1,7 @@
 //! Paper 4 end to end on the simulated TakkTile fingertip and R-12 arm: scan a square,
 //! label its pixels with the paper's threshold rule, train the RBF SVM on one scan and test
-//! it on another, estimate the shape with Douglas–Peucker for each T, then write the full
+//! it on another, estimate the shape with Douglas–Peucker for each T and from the per-taxel
+//! map, then write the full
 //! reproduction (`out/paper4/report.md`, `results.json`, SVGs) and print Table 2 beside the
 //! paper's.
 //!
@@ -11,7 +12,7 @@
 use tactile_core::PluginConfig;
 use tactile_eval::reproduce::{ReproduceOptions, paper4};
 use tactile_eval::{cv, default_registry};
-use tactile_features::{BaselineParams, ShapeParams, ThresholdRule, estimate_shape};
+use tactile_features::{BaselineParams, ShapeParams, ThresholdRule, estimate_shape, per_taxel_map};
 use tactile_hw::takktile::{ObjectKind, ScanConfig, TakkTileSpec, simulate_scans};
 
 fn main() -> anyhow::Result<()> {
@@ -61,6 +62,18 @@ fn main() -> anyhow::Result<()> {
         }
     }
 
+    // beyond the paper: every taxel's reading at its own offset, a finer image than the taps
+    let spec = TakkTileSpec::paper_units();
+    let fine = per_taxel_map(&scans[1].scan, &spec.taxel_offsets_mm(), &rule)?;
+    let e = estimate_shape(&fine.mask, &fine.scan, &ShapeParams::default())?;
+    println!(
+        "  per-taxel map ({} x {} cells instead of {rows} x {cols}), T = 5: {:?}",
+        fine.mask.nrows(),
+        fine.mask.ncols(),
+        e.shape
+    );
+
+    // the full reproduction: 25 placements per object and scan, every stage, every T
     let summary = paper4::run(&ReproduceOptions {
         out_dir: out_dir.into(),
         seed,

@@ -17,6 +17,9 @@
 //! apart (66 × 38 mm of tap points, 68 × 40 mm of cells), centred on the area's centre
 //! (50, 50) — the 70 × 80 mm area is then *not* covered. [`ScanConfig::fine_full_area`]
 //! keeps the area and the pixel: 35 × 40 taps (70 × 80 mm of cells), centred likewise.
+//! Paper 4's shape experiment (`tactile_eval::reproduce::paper4::experiment`) uses the
+//! latter: 38 mm of tap rows cannot hold the 6 cm circle, the square's 5.7 cm diagonal or
+//! the right triangle, whose outlines the border would cut.
 
 use serde::{Deserialize, Serialize};
 use tactile_core::{Error, Result};

@@ -1,7 +1,7 @@
 //! Paper 4's shape experiment over many seeded placements (issue 13): where along the chain
 //! scan → pixel map → outer frame → Douglas–Peucker → sharp edges is the shape lost?
 //!
-//! For each scan configuration (coarse 3 × 5 mm, fine 2 × 2 mm) and each object, one
+//! For each scan configuration ([`setups`]: coarse 3 × 5 mm, fine 2 × 2 mm) and each object, one
 //! *training* scan (its own placement, seed tag [`TRAIN_TAG`]) fixes the threshold rule
 //! (from its air readings, as the paper does) and trains the five pixel classifiers; then
 //! every *placement seed* `s` gives a test scan with its own position, orientation, noise
@@ -100,7 +100,9 @@ pub struct Setup {
     pub config: ScanConfig,
 }
 
-/// The two scan configurations: coarse 3 × 5 mm and fine 2 × 2 mm.
+/// The two scan configurations: coarse 3 × 5 mm ([`ScanConfig::coarse`]) and fine 2 × 2 mm
+/// over the paper's 70 × 80 mm ([`ScanConfig::fine_full_area`]; [`ScanConfig::fine`]'s
+/// 66 × 38 mm cannot hold the 6 cm circle).
 pub fn setups() -> [Setup; 2] {
     [
         Setup {
@@ -278,13 +280,16 @@ fn mask_from(pred: &[usize], rows: usize, cols: usize) -> Array2<bool> {
     Array2::from_shape_fn((rows, cols), |(r, c)| pred[r * cols + c] == 1)
 }
 
+/// A trained classifier (or why it could not be trained) and its fit time, seconds.
+type Model = (
+    &'static str,
+    std::result::Result<Box<dyn FittedClassifier>, String>,
+    f64,
+);
+
 struct Trained {
     rule: ThresholdRule,
-    models: Vec<(
-        &'static str,
-        std::result::Result<Box<dyn FittedClassifier>, String>,
-        f64,
-    )>,
+    models: Vec<Model>,
 }
 
 fn train(reg: &Registry, scan: &ScanResult) -> Result<Trained> {

@@ -106,8 +106,6 @@ pub fn pixel_dataset(scan: &RasterScan, rule: &ThresholdRule) -> Result<TabularD
     Ok(TabularDataset::new(px, names, labels)?)
 }
 
-/// One classifier on one object: train scan → test scan.
-
 fn fmt_acc(v: Option<f64>) -> String {
     v.map_or("—".into(), |a| format!("{:.2}", 100.0 * a))
 }
