@@ -28,9 +28,10 @@
 //! ≈ 0.1 unit — below the 0.3-unit noise — while the tap-force and gain effects scale the
 //! 4-unit contact rise by 10–30 %: under the paper's units the session effects that matter
 //! are "pressure contact" and "sensor deformation", exactly the two the paper names. Under
-//! [`super::TakkTileSpec::kilopascal`] the ambient shift (1 kPa) is comparable with the
-//! contact rise at the tap's end, and the threshold rule of the training scan misreads a
-//! test scan taken on another day.
+//! [`super::TakkTileSpec::kilopascal`] the ambient shift (σ 1 kPa) equals the threshold
+//! rule's default margin (1 unit = 1 kPa above the air reading), so the training scan's
+//! rule misreads a test scan taken on another day. Which preset is right depends on Table
+//! 1's unknown unit (see [`super::spec`] and the Table 1 check in [`super::sim`]).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

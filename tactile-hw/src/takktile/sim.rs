@@ -21,6 +21,28 @@
 //! kernel mass over the part of the footprint that touches the object, `0 ≤ C_i < 1`),
 //! which [`ContactModel::coverage`] integrates numerically on a square grid of
 //! `cell_mm` cells.
+//!
+//! # Checked against paper 4's Table 1 (issue 13) — an open discrepancy
+//!
+//! Table 1 is the only measured profile that survived (Fig. 8's edge / surface / air
+//! profiles are lost): along the 6 cm circle's row y = 80 mm, pixels 558 and 559 read every
+//! taxel's air value, pixel 560 (3 mm further) reads +3…+6 on *all six* taxels — the same
+//! as the interior pixels 561–563 — and pixel 564 is air again but for one taxel at +1. The
+//! real fingertip therefore goes from no contact to interior-level readings on all six
+//! taxels within one 3 mm step. This model does not: with the flat 16 × 16 mm footprint and
+//! the local spread (σ ≈ 2.6 × 2.8 mm) a tap crossing a straight edge first rises 7.5 mm
+//! before the edge, its six readings differ by up to 20× between the columns in between,
+//! and the last column reaches the interior level 9 mm after the edge (≈ 16 mm in all;
+//! test `edge_transition_is_wider_than_table1`). Under the paper's every-taxel rule the simulated
+//! labelled region is then the object eroded by ≈ 3 mm per side, probably more than the
+//! real fingertip's. Table 1 points to a much smaller contact region (a rounded tip) whose
+//! load the rubber carries to all six ports together (a common-mode, nearly hydrostatic
+//! share, as in a confined, nearly incompressible layer). That model is **not**
+//! implemented: a rounded tip's small contact carries far less force, so re-calibrating the
+//! gain to Table 1's 4-unit rise would make one Table 1 unit ≈ 0.1 kPa (close to the
+//! MPL115A2's 0.064 kPa LSB), and with it the ±1 kPa barometric drift of
+//! [`super::drift`] would dwarf the contact rise — a change of the whole reproduction
+//! that needs its own issue.
 
 use tactile_core::{Error, Result};
 
@@ -225,6 +247,37 @@ mod tests {
                 }
             }
             assert_eq!(m.coverage(Some(&c), x, y), direct);
+        }
+    }
+
+    #[test]
+    fn edge_transition_is_wider_than_table1() {
+        // A plate whose left edge is at x = 50 (see the module docs' Table 1 check).
+        let m = model();
+        let plate = SimObject::polygon(
+            "plate",
+            &[
+                [50.0, -100.0],
+                [300.0, -100.0],
+                [300.0, 200.0],
+                [50.0, 200.0],
+            ],
+            5.0,
+            [0.0, 0.0],
+            0.0,
+        )
+        .unwrap();
+        let interior = m.coverage(Some(&plate), 150.0, 50.0);
+        let at = |dx: f64| m.coverage(Some(&plate), 50.0 + dx, 50.0);
+        assert_eq!(at(-9.0), [0.0; 6]);
+        assert!(at(-7.5).iter().any(|&c| c > 0.0));
+        // on the edge the columns differ by more than 20x
+        let e = at(0.0);
+        assert!(e[2] > 20.0 * e[0], "{e:?}");
+        // one 3 mm step inside, the far column is still below a third of its interior level
+        assert!(at(3.0)[0] < interior[0] / 3.0);
+        for (c, i) in at(9.0).iter().zip(interior) {
+            assert!(*c > 0.99 * i);
         }
     }
 
