@@ -58,7 +58,7 @@ pub enum Error {
         n_classes: usize,
     },
     /// A hyper-parameter is invalid.
-    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    #[error("invalid parameter `{name}` = {}: {reason}", crate::quote::quote(.value))]
     InvalidParam {
         /// Parameter name, as in the config file.
         name: String,
@@ -68,7 +68,7 @@ pub enum Error {
         reason: String,
     },
     /// A registry has no plug-in under that name.
-    #[error("unknown {kind} `{name}`; known: {known}")]
+    #[error("unknown {kind} `{}`; known: {known}", crate::quote::quote(.name))]
     UnknownPlugin {
         /// Plug-in kind ("classifier", "descriptor", ...).
         kind: String,
@@ -86,7 +86,10 @@ pub enum Error {
         name: String,
     },
     /// A plug-in's configuration could not be parsed.
-    #[error("bad configuration for {kind} `{name}`: {source}")]
+    #[error(
+        "bad configuration for {kind} `{name}`: {}",
+        crate::quote::shorten_quotes(&.source.to_string())
+    )]
     Config {
         /// Plug-in kind.
         kind: String,
@@ -105,7 +108,7 @@ pub enum Error {
         by: String,
     },
     /// A hardware device failed or stopped answering.
-    #[error("device `{device}`: {reason}")]
+    #[error("device `{device}`: {}", crate::quote::shorten_quotes(.reason))]
     Device {
         /// Device name.
         device: String,

@@ -8,6 +8,7 @@ mod device;
 mod error;
 mod layout;
 mod model;
+pub mod quote;
 mod reading;
 mod registry;
 mod scan;

@@ -13,7 +13,7 @@ pub enum EvalError {
     #[error(transparent)]
     Learn(#[from] tactile_learn::LearnError),
     /// A file is malformed.
-    #[error("{}:{line}: {reason}", path.display())]
+    #[error("{}:{line}: {}", path.display(), tactile_core::quote::shorten_quotes(.reason))]
     Format {
         /// The file.
         path: PathBuf,

@@ -35,7 +35,8 @@ pub enum HwError {
 
     /// The device sent a line that does not follow the protocol.
     #[error(
-        "protocol error on {port}, line {line_no}: got {line:?}, expected {expected} ({} frame(s) kept in the error)",
+        "protocol error on {port}, line {line_no}: got \"{}\", expected {expected} ({} frame(s) kept in the error)",
+        tactile_core::quote::quote(.line),
         partial.len()
     )]
     Protocol {
@@ -87,7 +88,8 @@ pub enum HwError {
 
     /// The device answered with an `ERR <message>` line.
     #[error(
-        "device on {port} reported an error: {message} ({} frame(s) kept in the error)",
+        "device on {port} reported an error: {} ({} frame(s) kept in the error)",
+        tactile_core::quote::quote(.message),
         partial.len()
     )]
     DeviceError {
@@ -103,7 +105,8 @@ pub enum HwError {
 
     /// The handshake found a device speaking another protocol or protocol version.
     #[error(
-        "device on {port} speaks {got:?}, this host needs {expected:?}; flash the matching sketch"
+        "device on {port} speaks \"{}\", this host needs {expected:?}; flash the matching sketch",
+        tactile_core::quote::quote(.got)
     )]
     Handshake {
         /// Port or stream name.

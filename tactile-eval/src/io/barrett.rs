@@ -298,7 +298,7 @@ pub enum BarrettReadError {
         path: PathBuf,
     },
     /// An `.npz` lacks an array.
-    #[error("{}: no array `{key}` (the {what}); the file has {present:?}", path.display())]
+    #[error("{}: no array `{}` (the {what}); the file has {}", path.display(), tactile_core::quote::quote(.key), tactile_core::quote::shorten_quotes(&format!("{:?}", .present)))]
     MissingKey {
         /// The file.
         path: PathBuf,
@@ -322,7 +322,7 @@ pub enum BarrettReadError {
         got: Vec<usize>,
     },
     /// An array has an unsupported dtype.
-    #[error("{}: array `{key}` has dtype {dtype}, supported: {supported}", path.display())]
+    #[error("{}: array `{key}` has dtype {}, supported: {supported}", path.display(), tactile_core::quote::quote(.dtype))]
     WrongDtype {
         /// The file.
         path: PathBuf,
@@ -351,7 +351,7 @@ pub enum BarrettReadError {
         len_b: usize,
     },
     /// The file is truncated or corrupt (zip, `.npy` inside it, bag records).
-    #[error("{}: truncated or corrupt: {reason}", path.display())]
+    #[error("{}: truncated or corrupt: {}", path.display(), tactile_core::quote::shorten_quotes(.reason))]
     Corrupt {
         /// The file.
         path: PathBuf,
@@ -359,7 +359,7 @@ pub enum BarrettReadError {
         reason: String,
     },
     /// A bag lacks a topic.
-    #[error("{}: no topic `{topic}`; the bag has {present:?}", path.display())]
+    #[error("{}: no topic `{topic}`; the bag has {}", path.display(), tactile_core::quote::shorten_quotes(&format!("{:?}", .present)))]
     MissingTopic {
         /// The file.
         path: PathBuf,
@@ -369,7 +369,7 @@ pub enum BarrettReadError {
         present: Vec<String>,
     },
     /// A topic's messages are not of the layout this reader decodes.
-    #[error("{}: topic `{topic}` ({msg_type}): {reason}", path.display())]
+    #[error("{}: topic `{topic}` ({}): {}", path.display(), tactile_core::quote::quote(.msg_type), tactile_core::quote::shorten_quotes(.reason))]
     MessageLayout {
         /// The file.
         path: PathBuf,
@@ -381,7 +381,7 @@ pub enum BarrettReadError {
         reason: String,
     },
     /// One message could not be decoded.
-    #[error("{}: message {index} of `{topic}` (bag time {bag_time_ns} ns): {reason}", path.display())]
+    #[error("{}: message {index} of `{topic}` (bag time {bag_time_ns} ns): {}", path.display(), tactile_core::quote::shorten_quotes(.reason))]
     Decode {
         /// The file.
         path: PathBuf,
@@ -395,7 +395,7 @@ pub enum BarrettReadError {
         reason: String,
     },
     /// The metadata array of an `.npz` is not the expected JSON.
-    #[error("{}: array `metadata`: {reason}", path.display())]
+    #[error("{}: array `metadata`: {}", path.display(), tactile_core::quote::shorten_quotes(.reason))]
     Metadata {
         /// The file.
         path: PathBuf,

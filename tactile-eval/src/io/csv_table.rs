@@ -7,6 +7,8 @@ use ndarray::Array2;
 use tactile_core::{Labels, TabularDataset};
 
 use super::{format_err, open_read};
+use tactile_core::quote::quote;
+
 use crate::{EvalError, Result};
 
 /// The order in which class names are numbered when they are read from a text column.
@@ -357,9 +359,10 @@ pub(crate) fn parse_finite(cell: &str) -> std::result::Result<f64, String> {
     match t.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(v) => Err(format!(
-            "`{t}` is {v}; expected a finite number (clean or impute the data first)"
+            "`{}` is {v}; expected a finite number (clean or impute the data first)",
+            quote(t)
         )),
-        Err(_) => Err(format!("`{t}` is not a number")),
+        Err(_) => Err(format!("`{}` is not a number", quote(t))),
     }
 }
 

@@ -124,7 +124,10 @@ pub fn read_icub_file(path: impl AsRef<Path>, include_finger_max: bool) -> Resul
                         return Err(format_err(
                             path,
                             line_no,
-                            format!("`{tok}` is not a finite number"),
+                            format!(
+                                "`{}` is not a finite number",
+                                tactile_core::quote::quote(tok)
+                            ),
                         ));
                     }
                 }

@@ -172,7 +172,10 @@ fn check_header(path: &Path) -> BarrettResult<()> {
             .map(|b| char::from(*b))
             .collect();
         let reason = if line.starts_with("#ROSBAG V") {
-            format!("bag format `{line}`; only `#ROSBAG V2.0` (ROS 1 since C Turtle) is read")
+            format!(
+                "bag format `{}`; only `#ROSBAG V2.0` (ROS 1 since C Turtle) is read",
+                tactile_core::quote::quote(&line)
+            )
         } else if head.len() < VERSION.len() && VERSION.starts_with(&head) {
             format!(
                 "the file ends after {} bytes, inside its version line",
