@@ -11,6 +11,7 @@
 //! | iCub grasp dataset | [`read_icub_dir`], [`read_icub_file`] | — | the author's text format |
 //! | Barrett recordings (paper 3), `.npz` | [`read_barrett_npz`] | [`write_barrett_npz`] | NumPy zip, layout in [`barrett_npz`] |
 //! | Barrett recordings (paper 3), ROS 1 bag | [`read_barrett_bag`], [`bag_topics`] | — | `#ROSBAG V2.0`, see [`rosbag`] |
+//! | fitted models (classifier, regressor, sequence models) | [`read_model`], [`parse_model`] | [`write_model`] | JSON `tactile-model` version 2 (version 1, the bare model, is migrated), see [`ModelFile`] |
 //!
 //! The Barrett readers return their own [`BarrettReadError`] (missing key or topic, shape,
 //! dtype, length mismatch, truncated file, message layout, alignment; every variant names the
@@ -99,6 +100,7 @@ mod csv_table;
 mod export;
 mod format;
 mod icub;
+pub mod model;
 mod npy;
 pub mod rosbag;
 
@@ -119,6 +121,10 @@ pub use format::{
 pub use icub::{
     ICUB_FINGERS, IcubOptions, final_frame_tabular, icub_channel_names, read_icub_dir,
     read_icub_file,
+};
+pub use model::{
+    MODEL_FORMAT, MODEL_VERSION, MODEL_VERSIONS_READ, ModelFile, model_to_string, parse_model,
+    read_model, write_model,
 };
 pub use npy::{NpyInfo, NpyKind, NpyOptions, read_npy_dataset, read_npy_f64, read_npy_info};
 pub use rosbag::{

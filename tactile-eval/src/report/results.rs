@@ -327,9 +327,14 @@ pub fn read_json(path: impl AsRef<Path>) -> Result<ExperimentResults> {
             return Err(EvalError::Format {
                 path: path.to_path_buf(),
                 line: 0,
-                reason: format!(
-                    "schema_version is {other:?}; this reader understands version {SCHEMA_VERSION}"
-                ),
+                reason: match other {
+                    Some(v) => format!(
+                        "results.json schema_version {v} is not supported; this reader reads version {SCHEMA_VERSION}"
+                    ),
+                    None => format!(
+                        "no numeric `schema_version`; not a results.json of this tool (supported version: {SCHEMA_VERSION})"
+                    ),
+                },
             });
         }
     }
