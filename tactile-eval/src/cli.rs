@@ -136,11 +136,45 @@ pub struct ExportRequest {
 }
 
 /// An experiment file for `tactile eval --config`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExperimentFile {
     /// Classifiers to cross-validate, in order.
     pub classifiers: Vec<PluginConfig>,
+}
+
+impl ExperimentFile {
+    /// Parse the text of an experiment file; `path` names it in the error.
+    ///
+    /// ```
+    /// use tactile_eval::cli::ExperimentFile;
+    /// let f = ExperimentFile::parse(r#"{"classifiers":[{"name":"knn","params":{"k":3}}]}"#,
+    ///     "exp.json".as_ref()).unwrap();
+    /// assert_eq!(f.classifiers[0].name, "knn");
+    /// assert!(ExperimentFile::parse("{}", "exp.json".as_ref()).unwrap_err().message.starts_with("exp.json: "));
+    /// ```
+    ///
+    /// # Errors
+    /// A [`CliError`] with code 2: the path and serde_json's reason (line and column).
+    pub fn parse(text: &str, path: &Path) -> std::result::Result<Self, CliError> {
+        serde_json::from_str(text).map_err(|e| {
+            CliError::input(format!(
+                "{}: {}",
+                path.display(),
+                tactile_core::quote::shorten_quotes(&e.to_string())
+            ))
+        })
+    }
+
+    /// Read and parse an experiment file.
+    ///
+    /// # Errors
+    /// As [`ExperimentFile::parse`], and code 2 for a file that cannot be read.
+    pub fn read(path: &Path) -> std::result::Result<Self, CliError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| CliError::input(EvalError::io(path, e)))?;
+        Self::parse(&text, path)
+    }
 }
 
 fn is_npy(p: &Path) -> bool {
@@ -326,11 +360,7 @@ pub fn eval(req: &EvalRequest) -> CliResult {
         .map(PluginConfig::named)
         .collect();
     if let Some(path) = &req.config {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| CliError::input(EvalError::io(path, e)))?;
-        let file: ExperimentFile = serde_json::from_str(&text)
-            .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
-        configs.extend(file.classifiers);
+        configs.extend(ExperimentFile::read(path)?.classifiers);
     }
     if configs.is_empty() {
         return Err(CliError::input(
