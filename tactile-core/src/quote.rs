@@ -50,8 +50,7 @@ pub fn quote_bytes(bytes: &[u8]) -> String {
 
 fn quote_with(value: &str, max_chars: usize) -> String {
     let mut out = String::with_capacity(value.len().min(max_chars + 24));
-    let mut shown = 0;
-    for c in value.chars() {
+    for (shown, c) in value.chars().enumerate() {
         if shown == max_chars {
             let _ = write!(out, "… ({} bytes)", value.len());
             return out;
@@ -61,7 +60,6 @@ fn quote_with(value: &str, max_chars: usize) -> String {
         } else {
             out.push(c);
         }
-        shown += 1;
     }
     out
 }

@@ -201,15 +201,17 @@ fn main() -> Result<()> {
     out.put_mutated("csv_table", "images.csv", &std::fs::read(&csv)?)?;
 
     // npy: every shared array, first rows; one gzip-compressed
-    let mut k = 0;
-    for rel in [
+    for (k, rel) in [
         "taislab-tactile-images/images_u8.npy",
         "lstm-haptic-fusion/kinesthetic_raw_f64.npy",
         "lstm-haptic-fusion/tactile_norm_u8.npy.gz",
         "phac2-hold-biotac/electrodes_u16.npy",
         "phac2-hold-biotac/joint_eff_pos_vel_f64.npy",
         "biotac-slide-20-50/bio_i16.npy.gz",
-    ] {
+    ]
+    .iter()
+    .enumerate()
+    {
         let b = npy_bytes(&data.join(rel)).map_err(|e| format!("{rel}: {e}"))?;
         let head = npy_head(&b, 1)?;
         // keep seeds small: at most 4 kB of data
@@ -220,7 +222,6 @@ fn main() -> Result<()> {
             head
         };
         out.put_mutated("npy", &format!("a{k}.npy"), &head)?;
-        k += 1;
     }
     out.put(
         "npy",
@@ -243,7 +244,7 @@ fn main() -> Result<()> {
     // recordings and datasets, as the writers write them
     let rec = barrett_recording(3, 4)?;
     let p = tmp.path().join("r.jsonl");
-    io::write_recordings(&p, &[rec.clone()], true)?;
+    io::write_recordings(&p, std::slice::from_ref(&rec), true)?;
     out.put_mutated("recordings", "barrett.jsonl", &std::fs::read(&p)?)?;
     let p = tmp.path().join("d.json");
     io::write_dataset(&p, &small, true)?;

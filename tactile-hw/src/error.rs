@@ -293,6 +293,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_huge_or_garbled_line_is_quoted_short_on_one_line() {
+        let line = format!("P {}\r\n\u{1b}[2J", "9".repeat(200_000));
+        let e = HwError::Protocol {
+            port: "/dev/ttyACM0".into(),
+            line_no: 3,
+            line: line.clone(),
+            expected: "a `P <6 values>` line".into(),
+            after_samples: 0,
+            partial: vec![],
+        };
+        let msg = e.to_string();
+        assert!(msg.len() < 300, "{} bytes", msg.len());
+        assert_eq!(msg.lines().count(), 1, "{msg}");
+        assert!(msg.contains("… (200008 bytes)"), "{msg}");
+        let e = HwError::Handshake {
+            port: "p".into(),
+            expected: "HELLO x 1".into(),
+            got: line,
+        };
+        assert!(e.to_string().len() < 300);
+    }
+
+    #[test]
     fn with_progress_fills_partial_and_count() {
         let e = HwError::Timeout {
             port: "p".into(),
