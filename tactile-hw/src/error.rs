@@ -35,7 +35,8 @@ pub enum HwError {
 
     /// The device sent a line that does not follow the protocol.
     #[error(
-        "protocol error on {port}, line {line_no}: got {line:?}, expected {expected} ({} frame(s) kept in the error)",
+        "protocol error on {port}, line {line_no}: got \"{}\", expected {expected} ({} frame(s) kept in the error)",
+        tactile_core::quote::quote(.line),
         partial.len()
     )]
     Protocol {
@@ -87,7 +88,8 @@ pub enum HwError {
 
     /// The device answered with an `ERR <message>` line.
     #[error(
-        "device on {port} reported an error: {message} ({} frame(s) kept in the error)",
+        "device on {port} reported an error: {} ({} frame(s) kept in the error)",
+        tactile_core::quote::quote(.message),
         partial.len()
     )]
     DeviceError {
@@ -103,7 +105,8 @@ pub enum HwError {
 
     /// The handshake found a device speaking another protocol or protocol version.
     #[error(
-        "device on {port} speaks {got:?}, this host needs {expected:?}; flash the matching sketch"
+        "device on {port} speaks \"{}\", this host needs {expected:?}; flash the matching sketch",
+        tactile_core::quote::quote(.got)
     )]
     Handshake {
         /// Port or stream name.
@@ -288,6 +291,29 @@ impl From<HwError> for tactile_core::Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_huge_or_garbled_line_is_quoted_short_on_one_line() {
+        let line = format!("P {}\r\n\u{1b}[2J", "9".repeat(200_000));
+        let e = HwError::Protocol {
+            port: "/dev/ttyACM0".into(),
+            line_no: 3,
+            line: line.clone(),
+            expected: "a `P <6 values>` line".into(),
+            after_samples: 0,
+            partial: vec![],
+        };
+        let msg = e.to_string();
+        assert!(msg.len() < 300, "{} bytes", msg.len());
+        assert_eq!(msg.lines().count(), 1, "{msg}");
+        assert!(msg.contains("… (200008 bytes)"), "{msg}");
+        let e = HwError::Handshake {
+            port: "p".into(),
+            expected: "HELLO x 1".into(),
+            got: line,
+        };
+        assert!(e.to_string().len() < 300);
+    }
 
     #[test]
     fn with_progress_fills_partial_and_count() {
