@@ -125,12 +125,10 @@ pub struct PcaModel {
 
 fn check_shape(x: ArrayView2<'_, f64>, what: &str) -> Result<()> {
     if x.nrows() < 2 || x.ncols() == 0 {
-        return Err(Error::Empty {
-            what: format!(
-                "{what}: PCA needs at least 2 samples and 1 feature, got {} x {}",
-                x.nrows(),
-                x.ncols()
-            ),
+        return Err(Error::ShapeMismatch {
+            what: format!("{what} (PCA)"),
+            expected: "at least 2 samples × 1 feature".into(),
+            got: format!("{} × {}", x.nrows(), x.ncols()),
         });
     }
     Ok(())
@@ -152,12 +150,10 @@ fn check_sums(x: ArrayView2<'_, f64>, c: &DMatrix<f64>, what: &str) -> Result<()
 
 fn check_data(x: ArrayView2<'_, f64>, what: &str) -> Result<()> {
     if x.nrows() < 2 || x.ncols() == 0 {
-        return Err(Error::Empty {
-            what: format!(
-                "{what}: PCA needs at least 2 samples and 1 feature, got {} x {}",
-                x.nrows(),
-                x.ncols()
-            ),
+        return Err(Error::ShapeMismatch {
+            what: format!("{what} (PCA)"),
+            expected: "at least 2 samples × 1 feature".into(),
+            got: format!("{} × {}", x.nrows(), x.ncols()),
         });
     }
     check_finite(what, x)
@@ -285,7 +281,7 @@ fn rule_on_covariance(c: &DMatrix<f64>, n: usize, threshold: f64) -> Result<usiz
 /// Complexity: O(n s log n) for the duplicate pass, O(n s²) for the covariance, O(s³).
 ///
 /// # Errors
-/// [`Error::Empty`] for fewer than 2 distinct rows or no column, [`Error::NonFinite`],
+/// [`Error::ShapeMismatch`] for fewer than 2 distinct rows or no column, [`Error::NonFinite`],
 /// [`Error::InvalidParam`] for a threshold outside (0, 1).
 pub fn intrinsic_dim(x: ArrayView2<'_, f64>, threshold: f64) -> Result<usize> {
     if !(threshold > 0.0 && threshold < 1.0) {
@@ -304,12 +300,10 @@ fn intrinsic_dim_checked(
 ) -> Result<usize> {
     let keep = distinct_rows(x);
     if keep.len() < 2 {
-        return Err(Error::Empty {
-            what: format!(
-                "intrinsic dimensionality data: {} distinct row(s) of {}, need 2",
-                keep.len(),
-                x.nrows()
-            ),
+        return Err(Error::ShapeMismatch {
+            what: "intrinsic dimensionality data".into(),
+            expected: "at least 2 distinct rows".into(),
+            got: format!("{} distinct of {} rows", keep.len(), x.nrows()),
         });
     }
     if keep.len() == x.nrows() {
@@ -333,7 +327,7 @@ impl Pca {
     /// Fit on the rows of `x` (n samples × s features).
     ///
     /// # Errors
-    /// [`Error::Empty`] for fewer than 2 samples or no feature, [`Error::NonFinite`],
+    /// [`Error::ShapeMismatch`] for fewer than 2 samples or no feature, [`Error::NonFinite`],
     /// [`Error::InvalidParam`] (`components`) when a fixed count exceeds min(n, s) or the
     /// intrinsic rule finds no direction with variance.
     pub fn fit(&self, x: ArrayView2<'_, f64>) -> Result<PcaModel> {
@@ -549,11 +543,11 @@ mod tests {
         let pca = PcaParams::default().check().unwrap();
         assert!(matches!(
             pca.fit(Array2::zeros((1, 3)).view()),
-            Err(Error::Empty { .. })
+            Err(Error::ShapeMismatch { .. })
         ));
         assert!(matches!(
             pca.fit(Array2::zeros((3, 0)).view()),
-            Err(Error::Empty { .. })
+            Err(Error::ShapeMismatch { .. })
         ));
         let mut x = golden_x();
         x[[4, 2]] = f64::NAN;
@@ -562,8 +556,14 @@ mod tests {
         let c = Array2::from_elem((5, 3), 2.0);
         assert!(matches!(
             pca.fit(c.view()),
-            Err(Error::Empty { .. }) | Err(Error::InvalidParam { .. })
+            Err(Error::ShapeMismatch { .. }) | Err(Error::InvalidParam { .. })
         ));
+        // one distinct row: the message says so (not "has no samples")
+        let msg = pca.fit(c.view()).map(|_| ()).unwrap_err().to_string();
+        assert!(
+            msg.contains("at least 2 distinct rows") && msg.contains("1 distinct of 5 rows"),
+            "{msg}"
+        );
         let fixed = |k| {
             PcaParams {
                 components: Components::Fixed(k),
