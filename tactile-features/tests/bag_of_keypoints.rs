@@ -152,7 +152,7 @@ fn one_training_palpation() {
     .unwrap()
     .fit_palpations(&one)
     .unwrap_err();
-    assert!(matches!(e, Error::Empty { .. }), "{e}");
+    assert!(matches!(e, Error::ShapeMismatch { .. }), "{e}");
     assert!(e.to_string().contains("pad 0"), "{e}");
 }
 

@@ -126,8 +126,8 @@ pub struct PcaModel {
 fn check_shape(x: ArrayView2<'_, f64>, what: &str) -> Result<()> {
     if x.nrows() < 2 || x.ncols() == 0 {
         return Err(Error::ShapeMismatch {
-            what: format!("{what} (PCA)"),
-            expected: "at least 2 samples × 1 feature".into(),
+            what: what.to_string(),
+            expected: "at least 2 samples × 1 feature for a PCA".into(),
             got: format!("{} × {}", x.nrows(), x.ncols()),
         });
     }
@@ -151,8 +151,8 @@ fn check_sums(x: ArrayView2<'_, f64>, c: &DMatrix<f64>, what: &str) -> Result<()
 fn check_data(x: ArrayView2<'_, f64>, what: &str) -> Result<()> {
     if x.nrows() < 2 || x.ncols() == 0 {
         return Err(Error::ShapeMismatch {
-            what: format!("{what} (PCA)"),
-            expected: "at least 2 samples × 1 feature".into(),
+            what: what.to_string(),
+            expected: "at least 2 samples × 1 feature for a PCA".into(),
             got: format!("{} × {}", x.nrows(), x.ncols()),
         });
     }
