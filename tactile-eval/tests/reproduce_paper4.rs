@@ -102,13 +102,7 @@ fn development_seeds_truth_stage() {
         keep_outcomes: false,
     };
     let res = experiment::run(&opts, &TakkTileSpec::paper_units()).unwrap();
-    let get = |scan: &str, stage: &str, t: f64| {
-        res.stages
-            .iter()
-            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
-            .unwrap()
-            .clone()
-    };
+    let get = |scan: &str, stage: &str, t: f64| res.tally(scan, stage, t).unwrap().clone();
     for scan in ["coarse", "fine"] {
         let t5 = get(scan, "truth", 5.0);
         assert!(t5.rate() >= 0.6, "{scan}: {:?}", t5.confusion);

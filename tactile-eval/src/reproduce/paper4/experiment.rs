@@ -471,6 +471,15 @@ pub fn run(opts: &ExperimentOptions, spec: &TakkTileSpec) -> Result<ExperimentRe
     })
 }
 
+impl ExperimentResult {
+    /// The tally of one scan (`"coarse"`, `"fine"`), stage and T, if the run has it.
+    pub fn tally(&self, scan: &str, stage: &str, t_percent: f64) -> Option<&StageTally> {
+        self.stages
+            .iter()
+            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t_percent)
+    }
+}
+
 /// The main per-stage table (Markdown): recognition rate per stage and T, per scan.
 pub fn rate_table_md(res: &ExperimentResult, stages: &[&str]) -> String {
     let mut s = String::from("| scan | stage |");
@@ -486,11 +495,7 @@ pub fn rate_table_md(res: &ExperimentResult, stages: &[&str]) -> String {
         for stage in stages {
             let _ = write!(s, "| {} | {stage} |", setup.key);
             for t in T_VALUES {
-                if let Some(x) = res
-                    .stages
-                    .iter()
-                    .find(|x| x.scan == setup.key && x.stage == *stage && x.t_percent == t)
-                {
+                if let Some(x) = res.tally(setup.key, stage, t) {
                     let _ = write!(s, " {:.0} % |", 100.0 * x.rate());
                 } else {
                     s.push_str(" — |");
@@ -509,11 +514,7 @@ pub fn per_object_md(res: &ExperimentResult, stages: &[&str], t: f64) -> String 
     );
     for setup in setups() {
         for stage in stages {
-            if let Some(x) = res
-                .stages
-                .iter()
-                .find(|x| x.scan == setup.key && x.stage == *stage && x.t_percent == t)
-            {
+            if let Some(x) = res.tally(setup.key, stage, t) {
                 let _ = write!(s, "| {} | {stage} |", setup.key);
                 for k in ObjectKind::ALL {
                     let _ = write!(s, " {:.0} % |", 100.0 * x.rate_of(k));

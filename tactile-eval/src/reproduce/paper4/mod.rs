@@ -242,12 +242,8 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
     let other_stages = ["knn5", "gaussian_nb", "kde_nb", "svm_linear"];
     let rates_md = experiment::rate_table_md(&res, &main_stages);
     let others_md = experiment::rate_table_md(&res, &other_stages);
-    let rate = |scan: &str, stage: &str, t: f64| {
-        res.stages
-            .iter()
-            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
-            .map_or(0.0, |x| x.rate())
-    };
+    let rate =
+        |scan: &str, stage: &str, t: f64| res.tally(scan, stage, t).map_or(0.0, |x| x.rate());
     let mut rates_txt = String::new();
     let _ = writeln!(
         rates_txt,
@@ -351,11 +347,7 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
     for scan in ["coarse", "fine"] {
         for stage in main_stages {
             for t in [5.0, 20.0] {
-                if let Some(x) = res
-                    .stages
-                    .iter()
-                    .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
-                {
+                if let Some(x) = res.tally(scan, stage, t) {
                     let _ = writeln!(
                         md,
                         "**{scan}, {stage}, T = {t}** ({:.0} %)\n\n{}",
@@ -405,15 +397,10 @@ pub fn run(opts: &ReproduceOptions) -> Result<Summary> {
 /// --example paper4_dev`), never on the evaluation seeds.
 fn diagnosis(res: &ExperimentResult) -> String {
     let rate = |scan: &str, stage: &str, t: f64| {
-        res.stages
-            .iter()
-            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
-            .map_or(0.0, |x| 100.0 * x.rate())
+        res.tally(scan, stage, t).map_or(0.0, |x| 100.0 * x.rate())
     };
     let errors = |scan: &str, stage: &str, t: f64| {
-        res.stages
-            .iter()
-            .find(|x| x.scan == scan && x.stage == stage && x.t_percent == t)
+        res.tally(scan, stage, t)
             .map_or(0, |x| x.confusion.iter().map(|r| r[5]).sum::<usize>())
     };
     let mut s = String::new();
